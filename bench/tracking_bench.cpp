@@ -41,18 +41,13 @@ Prepared prepare(const std::string& rig_name, const std::string& scenario, bool 
 void BM_WarmStartedLocalisation(benchmark::State& state) {
   const auto [rig, dir, cal] = prepare("elbow", "elbow_sweep", false);
   const magdot::calibration::FrameCorrector correct(rig, &cal);
-  const magdot::SensorModel model;
   std::vector<std::vector<magdot::tracking::WeightedReading>> frames;
   magdot::RawRecordingReader reader(dir + "/session.csv", &rig);
   magdot::UnitFrame f;
   while (reader.next(f)) {
     if (f.unit != "elbow_p") continue;
-    std::vector<Eigen::Vector3d> raw, calibrated;
-    std::vector<int> sensors;
-    for (const auto& r : f.readings) raw.push_back(r.b_uT), sensors.push_back(r.sensor);
     correct.apply(f);
-    for (const auto& r : f.readings) calibrated.push_back(r.b_uT);
-    frames.push_back(magdot::tracking::weigh_readings(rig.units[0], raw, calibrated, sensors, model));
+    frames.push_back(magdot::tracking::weigh_readings(rig.units[0], f));
   }
   std::filesystem::remove_all(dir);
   magdot::tracking::LocalizerOptions options;

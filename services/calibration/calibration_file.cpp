@@ -15,10 +15,18 @@ std::vector<Eigen::Vector3d> read_vectors(const YamlContext& y, const YAML::Node
   return v;
 }
 
+// printf into a string.
+template <typename... A>
+void put(std::string& out, const char* format, A... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, args...);
+  out += buf;
+}
+
 // Writes `name:` and its vectors at the indentation of a unit's sub-keys.
-void write_vectors(std::FILE* f, const char* name, const std::vector<Eigen::Vector3d>& v) {
-  std::fprintf(f, "      %s:\n", name);
-  for (const auto& x : v) std::fprintf(f, "        - [%.9g, %.9g, %.9g]\n", x.x(), x.y(), x.z());
+void write_vectors(std::string& out, const char* name, const std::vector<Eigen::Vector3d>& v) {
+  put(out, "      %s:\n", name);
+  for (const auto& x : v) put(out, "        - [%.9g, %.9g, %.9g]\n", x.x(), x.y(), x.z());
 }
 
 }  // namespace
@@ -44,8 +52,26 @@ void Calibration::check_against(const Rig& rig) const {
     if (!rig.find_joint(id)) fail(source, 0, "joints." + id, "joint not in the rig " + rig.source);
 }
 
+std::optional<Eigen::Vector3d> Calibration::background_reference(const std::string& unit) const {
+  const auto it = units.find(unit);
+  if (it == units.end() || !it->second.bias_uT || !it->second.soft_iron) return std::nullopt;
+  // The bias is own field + background, the hard-iron centre own field alone:
+  // mapped like every reading, their difference is the background at bias time.
+  const auto& u = it->second;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (size_t s = 0; s < u.bias_uT->size(); ++s) sum += (*u.soft_iron)[s] * ((*u.bias_uT)[s] - u.hard_iron_uT[s]);
+  return sum / static_cast<double>(u.bias_uT->size());
+}
+
 Calibration load_calibration(const std::string& path) {
-  const YAML::Node root = load_yaml_file(path);
+  return parse_calibration(load_yaml_file(path), path);
+}
+
+Calibration parse_calibration(const std::string& text, const std::string& name) {
+  return parse_calibration(load_yaml_text(text, name), name);
+}
+
+Calibration parse_calibration(const YAML::Node& root, const std::string& path) {
   YamlContext y(path);
   Calibration cal;
   cal.source = path;
@@ -104,36 +130,43 @@ Calibration load_calibration(const std::string& path) {
   return cal;
 }
 
-void save_calibration(const Calibration& cal, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) fail(path, 0, "", "cannot write calibration");
-  std::fprintf(f, "# MagDot calibration (see docs/calibration.md)\nmagdot_calibration: %d\nunits:\n", kCalibrationVersion);
+std::string calibration_yaml(const Calibration& cal) {
+  std::string out;
+  put(out, "# MagDot calibration (see docs/calibration.md)\nmagdot_calibration: %d\nunits:\n", kCalibrationVersion);
   for (const auto& [id, u] : cal.units) {
-    std::fprintf(f, "  %s:\n", id.c_str());
+    out += "  " + id + ":\n";
     if (u.k_per_C) {
-      std::fprintf(f, "    thermal:\n      t_ref_C: %.3f\n", u.t_ref_C);
-      write_vectors(f, "k_per_C", *u.k_per_C);
+      put(out, "    thermal:\n      t_ref_C: %.3f\n", u.t_ref_C);
+      write_vectors(out, "k_per_C", *u.k_per_C);
     }
     if (u.bias_uT) {
-      std::fprintf(f, "    bias:\n      temp_C: %.3f\n", u.bias_temp_C);
-      write_vectors(f, "field_uT", *u.bias_uT);
+      put(out, "    bias:\n      temp_C: %.3f\n", u.bias_temp_C);
+      write_vectors(out, "field_uT", *u.bias_uT);
     }
     if (u.soft_iron) {
-      std::fprintf(f, "    iron:\n      fit_rms_pct: %.4f\n", u.iron_fit_rms_pct);
-      write_vectors(f, "hard_iron_uT", u.hard_iron_uT);
-      std::fprintf(f, "      soft_iron:\n");
+      put(out, "    iron:\n      fit_rms_pct: %.4f\n", u.iron_fit_rms_pct);
+      write_vectors(out, "hard_iron_uT", u.hard_iron_uT);
+      out += "      soft_iron:\n";
       for (const auto& M : *u.soft_iron) {
-        std::fprintf(f, "        - [");
-        for (int j = 0; j < 9; ++j) std::fprintf(f, "%s%.9g", j ? ", " : "", M(j / 3, j % 3));
-        std::fprintf(f, "]\n");
+        out += "        - [";
+        for (int j = 0; j < 9; ++j) put(out, "%s%.9g", j ? ", " : "", M(j / 3, j % 3));
+        out += "]\n";
       }
     }
   }
-  if (!cal.joints.empty()) std::fprintf(f, "joints:\n");
+  if (!cal.joints.empty()) out += "joints:\n";
   for (const auto& [id, c] : cal.joints)
-    std::fprintf(f, "  %s:\n    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f}\n", id.c_str(), c.zero_deg,
-                 c.scale, c.landmark_deg);
-  if (std::fclose(f) != 0) fail(path, 0, "", "write failed");
+    put(out, "  %s:\n    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f}\n", id.c_str(), c.zero_deg, c.scale,
+        c.landmark_deg);
+  return out;
+}
+
+void save_calibration(const Calibration& cal, const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) fail(path, 0, "", "cannot write calibration");
+  const std::string text = calibration_yaml(cal);
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !written) fail(path, 0, "", "write failed");
 }
 
 std::string describe(const Calibration& cal) {

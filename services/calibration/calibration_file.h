@@ -51,9 +51,19 @@ struct Calibration {
   // Checks the calibration against the rig: every unit and joint it names
   // exists, with the same number of sensors. Throws Error naming the key.
   void check_against(const Rig& rig) const;
+  // The unit's absolute background at its bias recording (its frame, µT),
+  // when both bias and iron are calibrated: the reference the tracker's
+  // interference test compares the live backgrounds with.
+  std::optional<Eigen::Vector3d> background_reference(const std::string& unit) const;
 };
 
 Calibration load_calibration(const std::string& path);
+// The same from text (as carried by the `magdot/calibration` topic), `name`
+// standing for the file in messages.
+Calibration parse_calibration(const std::string& text, const std::string& name);
+Calibration parse_calibration(const YAML::Node& root, const std::string& name);
+// The file's text; save_calibration writes it.
+std::string calibration_yaml(const Calibration& cal);
 void save_calibration(const Calibration& cal, const std::string& path);
 std::string describe(const Calibration& cal);
 

@@ -136,6 +136,12 @@ void fit_bias(const Rig& rig, const std::string& recording, Calibration& cal) {
 FrameCorrector::FrameCorrector(const Rig& rig, const Calibration* cal) : rig_(rig), cal_(cal) {}
 
 void FrameCorrector::apply(UnitFrame& frame) const {
+  for (auto& r : frame.readings) {
+    r.sigma_uT = model_.sigma_uT(r.b_uT.norm());
+    r.clipped_axes = 0;
+    for (int a = 0; a < 3; ++a)
+      if (model_.axis_clipped(r.b_uT, a)) r.clipped_axes |= static_cast<uint8_t>(1u << a);
+  }
   if (!cal_) return;
   const auto it = cal_->units.find(frame.unit);
   if (it == cal_->units.end())

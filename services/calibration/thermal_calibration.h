@@ -4,6 +4,7 @@
 #include "calibration/calibration_file.h"
 #include "common/recording.h"
 #include "common/rig.h"
+#include "common/sensor_model.h"
 
 namespace magdot::calibration {
 
@@ -22,10 +23,12 @@ void fit_thermal(const Rig& rig, const std::string& recording, Calibration& cal,
 // uniform across the array (a magnet standing near).
 void fit_bias(const Rig& rig, const std::string& recording, Calibration& cal);
 
-// Applies thermal correction, bias removal and the iron map to one frame, in
-// place: what is left is the partner's magnet plus any change of the uniform
-// background.
-// Throws Error when the frame's unit has no calibration (when required).
+// The calibration stage, offline and in the service alike: records each
+// reading's noise σ and clipped axes from the raw field (SPEC §1), then
+// applies thermal correction, bias removal and the iron map, in place. What
+// is left is the partner's magnet plus any change of the uniform background.
+// Without a calibration only σ and the clipped axes are set.
+// Throws Error when the frame's unit has no calibration.
 class FrameCorrector {
  public:
   FrameCorrector(const Rig& rig, const Calibration* cal);
@@ -34,6 +37,7 @@ class FrameCorrector {
  private:
   const Rig& rig_;
   const Calibration* cal_;
+  SensorModel model_;
 };
 
 }  // namespace magdot::calibration

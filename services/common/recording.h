@@ -3,6 +3,7 @@
 // row per sensor per frame), read and written as a stream of unit frames, so
 // that memory stays flat however long the file is.
 #include <Eigen/Core>
+#include <cstdint>
 #include <deque>
 #include <map>
 #include <memory>
@@ -18,6 +19,11 @@ struct SensorReading {
   int sensor = 0;
   Eigen::Vector3d b_uT = Eigen::Vector3d::Zero();
   double temp_C = 0.0;
+  // Set by the calibration stage from the raw reading, before correcting it:
+  // the noise σ of each axis (SPEC §1, from |B_raw|) and the axes at range
+  // (bit a for axis a). The tracker weighs the corrected field by them.
+  double sigma_uT = 0.0;
+  uint8_t clipped_axes = 0;
 };
 
 // One unit's frame: the rows of one unit that share t_s.

@@ -19,108 +19,90 @@ long file_size(const std::string& path) {
 
 }  // namespace
 
+TrackingStage::TrackingStage(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
+                             tracking::LocalizerOptions options, EstimateSink sink)
+    : rig_(rig), sink_(std::move(sink)) {
+  if (cal) skin_ = cal->joints;
+  for (const auto& j : rig_.joints) {
+    joints_.push_back({&j, std::make_unique<tracking::JointTracker>(rig_, j, method, options), {}, {}, 1.0, -1});
+    if (!cal) continue;
+    const auto p = cal->background_reference(j.proximal), d = cal->background_reference(j.distal);
+    if (p && d) joints_.back().tracker->set_background_reference(*p, *d);
+  }
+}
+
+void TrackingStage::solve(JointState& js, const Prepared& p, const Prepared* before, const Prepared* after) {
+  const Prepared* best = nullptr;
+  for (const Prepared* d : {before, after})
+    if (d && (!best || std::abs(d->t_s - p.t_s) < std::abs(best->t_s - p.t_s))) best = d;
+  if (!best || std::abs(best->t_s - p.t_s) > 0.5 * js.period) {
+    ++counts_.unpaired;
+    return;
+  }
+  ++counts_.pairs;
+  auto e = js.tracker->update(p.readings, best->readings);
+  if (!e) {
+    ++counts_.unsolved;
+    return;
+  }
+  const auto skin = skin_.find(js.joint->id);
+  if (skin != skin_.end()) {
+    e->angles.theta_deg = skin->second.theta_deg(e->angles.theta_deg);
+    e->sigma.sigma_theta_deg *= std::abs(skin->second.scale);
+  }
+  if (e->quality) ++counts_.flagged;
+  sink_(*js.joint, p.t_s, *e);
+}
+
+void TrackingStage::feed(const UnitFrame& f) {
+  ++counts_.frames;
+  std::optional<Prepared> prepared;
+  for (auto& js : joints_) {
+    const bool prox = js.joint->proximal == f.unit, dist = js.joint->distal == f.unit;
+    if (!prox && !dist) continue;
+    if (!prepared) prepared = Prepared{f.t_s, tracking::weigh_readings(*rig_.find_unit(f.unit), f)};
+    if (prox) {
+      if (js.last_p_t >= 0 && f.t_s > js.last_p_t) js.period = std::min(js.period, f.t_s - js.last_p_t);
+      js.last_p_t = f.t_s;
+      if (js.pending) solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, nullptr);
+      js.pending = *prepared;
+    } else {
+      if (js.pending) {
+        solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, &*prepared);
+        js.pending.reset();
+      }
+      js.last_distal = *prepared;
+    }
+  }
+}
+
+void TrackingStage::finish() {
+  for (auto& js : joints_)
+    if (js.pending) {
+      solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, nullptr);
+      js.pending.reset();
+    }
+}
+
 Pipeline::Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
                    tracking::LocalizerOptions options)
     : rig_(rig), cal_(cal), corrector_(rig, cal), method_(method), options_(options) {
   if (cal) cal->check_against(rig);
 }
 
-std::optional<Eigen::Vector3d> Pipeline::background_reference(const std::string& unit) const {
-  if (!cal_) return std::nullopt;
-  const auto it = cal_->units.find(unit);
-  if (it == cal_->units.end() || !it->second.bias_uT || !it->second.soft_iron) return std::nullopt;
-  // The bias is own field + background, the hard-iron centre own field alone:
-  // mapped like every reading, their difference is the background at bias time.
-  const auto& u = it->second;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (size_t s = 0; s < u.bias_uT->size(); ++s) sum += (*u.soft_iron)[s] * ((*u.bias_uT)[s] - u.hard_iron_uT[s]);
-  return sum / static_cast<double>(u.bias_uT->size());
-}
-
-Pipeline::Prepared Pipeline::prepare(UnitFrame& f) const {
-  std::vector<Eigen::Vector3d> raw;
-  std::vector<int> sensors;
-  for (const auto& r : f.readings) raw.push_back(r.b_uT), sensors.push_back(r.sensor);
-  corrector_.apply(f);
-  std::vector<Eigen::Vector3d> cal;
-  for (const auto& r : f.readings) cal.push_back(r.b_uT);
-  return {f.t_s, tracking::weigh_readings(*rig_.find_unit(f.unit), raw, cal, sensors, model_)};
-}
-
 PipelineCounts Pipeline::track(const std::string& recording, const EstimateSink& sink,
                                const std::function<void(double)>& progress) {
   RawRecordingReader reader(recording, &rig_);
-  struct JointState {
-    const Joint* joint;
-    std::unique_ptr<tracking::JointTracker> tracker;
-    std::optional<Prepared> pending, last_distal;
-    double period = 1.0;  // shortest frame interval seen, for the pairing window
-    double last_p_t = -1;
-  };
-  std::vector<JointState> joints;
-  for (const auto& j : rig_.joints) {
-    joints.push_back({&j, std::make_unique<tracking::JointTracker>(rig_, j, method_, options_), {}, {}, 1.0, -1});
-    const auto p = background_reference(j.proximal), d = background_reference(j.distal);
-    if (p && d) joints.back().tracker->set_background_reference(*p, *d);
-  }
-  PipelineCounts c;
+  TrackingStage stage(rig_, cal_, method_, options_, sink);
   const double bytes = static_cast<double>(std::max(1L, file_size(recording)));
-
-  // Pairs a proximal frame with the nearer of the distal frames around it,
-  // within half a period; anything else gives no estimate, and is counted.
-  auto solve = [&](JointState& js, const Prepared& p, const Prepared* before, const Prepared* after) {
-    const Prepared* best = nullptr;
-    for (const Prepared* d : {before, after})
-      if (d && (!best || std::abs(d->t_s - p.t_s) < std::abs(best->t_s - p.t_s))) best = d;
-    if (!best || std::abs(best->t_s - p.t_s) > 0.5 * js.period) {
-      ++c.unpaired;
-      return;
-    }
-    ++c.pairs;
-    auto e = js.tracker->update(p.readings, best->readings);
-    if (!e) {
-      ++c.unsolved;
-      return;
-    }
-    if (cal_) {
-      const auto skin = cal_->joints.find(js.joint->id);
-      if (skin != cal_->joints.end()) {
-        e->angles.theta_deg = skin->second.theta_deg(e->angles.theta_deg);
-        e->sigma.sigma_theta_deg *= std::abs(skin->second.scale);
-      }
-    }
-    if (e->quality) ++c.flagged;
-    sink(*js.joint, p.t_s, *e);
-  };
-
   UnitFrame f;
   while (reader.next(f)) {
-    ++c.frames;
-    const std::string unit = f.unit;
-    const double t = f.t_s;
-    std::optional<Prepared> prepared;
-    for (auto& js : joints) {
-      const bool prox = js.joint->proximal == unit, dist = js.joint->distal == unit;
-      if (!prox && !dist) continue;
-      if (!prepared) prepared = prepare(f);
-      if (prox) {
-        if (js.last_p_t >= 0 && t > js.last_p_t) js.period = std::min(js.period, t - js.last_p_t);
-        js.last_p_t = t;
-        if (js.pending) solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, nullptr);
-        js.pending = *prepared;
-      } else {
-        if (js.pending) {
-          solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, &*prepared);
-          js.pending.reset();
-        }
-        js.last_distal = *prepared;
-      }
-    }
-    if (progress && c.frames % 2048 == 0) progress(reader.bytes_read() / bytes);
+    corrector_.apply(f);
+    stage.feed(f);
+    if (progress && stage.counts().frames % 2048 == 0) progress(reader.bytes_read() / bytes);
   }
-  for (auto& js : joints)
-    if (js.pending) solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, nullptr);
-  return c;
+  stage.finish();
+  return stage.counts();
 }
 
 PipelineCounts Pipeline::replay(const std::string& recording, const std::string& angles_out,
@@ -164,14 +146,15 @@ PipelineCounts Pipeline::localize(const std::string& recording, const std::strin
     auto it = locs.find(f.unit);
     if (it == locs.end()) continue;
     const std::string unit = f.unit;
-    const Prepared p = prepare(f);
+    corrector_.apply(f);
+    const auto readings = tracking::weigh_readings(*rig_.find_unit(unit), f);
     for (auto& [target, loc] : it->second) {
-      const auto e = loc.solve(p.readings);
+      const auto e = loc.solve(readings);
       if (!e) {
         ++c.unsolved;
         continue;
       }
-      out.num(p.t_s, 6).str(unit).str(target->id);
+      out.num(f.t_s, 6).str(unit).str(target->id);
       for (int i = 0; i < 3; ++i) out.num(e->position_mm[i], 4);
       for (int i = 0; i < 3; ++i) out.num(e->moment_dir[i], 6);
       out.num(e->moment_Am2, 5).num(e->residual_uT, 4).num(e->dof > 0 ? e->chi2 / e->dof : 0.0, 3).integer(e->iterations);

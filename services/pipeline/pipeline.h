@@ -18,7 +18,7 @@
 namespace magdot::pipeline {
 
 struct PipelineCounts {
-  long frames = 0;      // unit frames read
+  long frames = 0;      // unit frames read (or received)
   long pairs = 0;       // proximal frames paired with a distal frame
   long unpaired = 0;    // proximal frames with no distal frame within half a period
   long unsolved = 0;    // pairs the tracker could not solve
@@ -26,11 +26,48 @@ struct PipelineCounts {
   long poses = 0;       // magnet poses written (localize)
 };
 
+using EstimateSink = std::function<void(const Joint&, double t_s, const tracking::JointEstimate&)>;
+
+// The tracking stage over calibrated unit frames in time order, as the
+// offline pipeline reads them and the tracking service receives them: each
+// proximal frame is paired with the nearer of the distal frames around it,
+// within half a period; every joint is tracked, the skin correction applied,
+// and each estimate goes to the sink at the proximal frame's time. Anything
+// that gives no estimate is counted.
+class TrackingStage {
+ public:
+  TrackingStage(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
+                tracking::LocalizerOptions options, EstimateSink sink);
+  void feed(const UnitFrame& calibrated);
+  // Solves the frames still waiting for a later partner frame.
+  void finish();
+  const PipelineCounts& counts() const { return counts_; }
+
+ private:
+  struct Prepared {
+    double t_s = 0;
+    std::vector<tracking::WeightedReading> readings;
+  };
+  struct JointState {
+    const Joint* joint;
+    std::unique_ptr<tracking::JointTracker> tracker;
+    std::optional<Prepared> pending, last_distal;
+    double period = 1.0;  // shortest frame interval seen, for the pairing window
+    double last_p_t = -1;
+  };
+  void solve(JointState& js, const Prepared& p, const Prepared* before, const Prepared* after);
+
+  const Rig& rig_;
+  std::map<std::string, calibration::SkinCorrection> skin_;
+  EstimateSink sink_;
+  std::vector<JointState> joints_;
+  PipelineCounts counts_;
+};
+
 class Pipeline {
  public:
   Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
            tracking::LocalizerOptions options);
-  using EstimateSink = std::function<void(const Joint&, double t_s, const tracking::JointEstimate&)>;
   // Tracks every joint of `recording`: each estimate, at the proximal frame's
   // time, goes to `sink` (skin correction applied when calibrated).
   PipelineCounts track(const std::string& recording, const EstimateSink& sink,
@@ -43,20 +80,11 @@ class Pipeline {
                           const std::function<void(double)>& progress);
 
  private:
-  struct Prepared {
-    double t_s = 0;
-    std::vector<tracking::WeightedReading> readings;
-  };
-  Prepared prepare(UnitFrame& f) const;
-  // The unit's background at its bias recording, when bias and iron are calibrated.
-  std::optional<Eigen::Vector3d> background_reference(const std::string& unit) const;
-
   const Rig& rig_;
   const calibration::Calibration* cal_;
   calibration::FrameCorrector corrector_;
   tracking::Method method_;
   tracking::LocalizerOptions options_;
-  SensorModel model_;
 };
 
 std::string format_counts(const PipelineCounts& c);

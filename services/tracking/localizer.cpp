@@ -64,15 +64,13 @@ int active_axes(const std::vector<WeightedReading>& readings) {
 
 }  // namespace
 
-std::vector<WeightedReading> weigh_readings(const Unit& unit, const std::vector<Eigen::Vector3d>& raw,
-                                            const std::vector<Eigen::Vector3d>& calibrated,
-                                            const std::vector<int>& sensors, const SensorModel& model) {
+std::vector<WeightedReading> weigh_readings(const Unit& unit, const UnitFrame& calibrated) {
   std::vector<WeightedReading> out;
-  out.reserve(sensors.size());
-  for (size_t i = 0; i < sensors.size(); ++i) {
-    WeightedReading w{unit.sensors_mm[sensors[i]], calibrated[i], Eigen::Vector3d::Zero()};
-    const double inv = 1.0 / model.sigma_uT(raw[i].norm());
-    for (int a = 0; a < 3; ++a) w.inv_sigma[a] = model.axis_clipped(raw[i], a) ? 0.0 : inv;
+  out.reserve(calibrated.readings.size());
+  for (const auto& r : calibrated.readings) {
+    WeightedReading w{unit.sensors_mm[r.sensor], r.b_uT, Eigen::Vector3d::Zero()};
+    const double inv = r.sigma_uT > 0 ? 1.0 / r.sigma_uT : 0.0;
+    for (int a = 0; a < 3; ++a) w.inv_sigma[a] = (r.clipped_axes >> a) & 1u ? 0.0 : inv;
     out.push_back(w);
   }
   return out;

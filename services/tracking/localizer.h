@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/recording.h"
 #include "common/rig.h"
 #include "common/sensor_model.h"
 
@@ -66,10 +67,9 @@ class MagnetLocalizer {
 // (Wilson–Hilferty), for p in [0.9, 0.9999].
 double chi2_quantile(int dof, double p);
 
-// Readings of a calibrated frame, weighted per SPEC §1: σ follows the whole
-// field the sensor saw (`raw`), and clipped axes get weight 0.
-std::vector<WeightedReading> weigh_readings(const Unit& unit, const std::vector<Eigen::Vector3d>& raw,
-                                            const std::vector<Eigen::Vector3d>& calibrated,
-                                            const std::vector<int>& sensors, const SensorModel& model);
+// Readings of a calibrated frame, weighted per SPEC §1 by the σ the
+// calibration stage recorded from the whole field each sensor saw; clipped
+// axes get weight 0.
+std::vector<WeightedReading> weigh_readings(const Unit& unit, const UnitFrame& calibrated);
 
 }  // namespace magdot::tracking
