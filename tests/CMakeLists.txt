@@ -33,3 +33,4 @@ add_test(NAME AccuracyTableScript
           bash ${PROJECT_SOURCE_DIR}/scripts/accuracy.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(AccuracyTableScript PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "\\| knee_gait \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| 1\\.[01][0-9] \\|")
+magdot_test(dds_test SOURCES dds/dds_test.cpp LIBS magdot_dds)

@@ -6,3 +6,6 @@ add_library(magdot_acquisition STATIC
   sim/scenario.cpp
   sim/simulator.cpp)
 target_link_libraries(magdot_acquisition PUBLIC magdot_common)
+
+add_executable(magdot-acquisition main.cpp)
+target_link_libraries(magdot-acquisition PRIVATE magdot_acquisition magdot_dds)

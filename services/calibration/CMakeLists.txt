@@ -4,3 +4,6 @@ add_library(magdot_calibration STATIC
   iron_calibration.cpp
   thermal_calibration.cpp)
 target_link_libraries(magdot_calibration PUBLIC magdot_common)
+
+add_executable(magdot-calibration main.cpp)
+target_link_libraries(magdot-calibration PRIVATE magdot_calibration magdot_dds)

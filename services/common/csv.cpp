@@ -98,14 +98,14 @@ long CsvReader::integer(size_t i) const {
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
     : path_(path), columns_(header.size()) {
-  f_ = std::fopen(path.c_str(), "wb");
+  f_ = path == "-" ? stdout : std::fopen(path.c_str(), "wb");
   if (!f_) fail(path, 0, "", std::string("cannot write: ") + std::strerror(errno));
   for (const auto& h : header) str(h);
   end_row();
 }
 
 CsvWriter::~CsvWriter() {
-  if (f_) std::fclose(f_);
+  if (f_ && f_ != stdout) std::fclose(f_);
 }
 
 void CsvWriter::sep() {
@@ -147,11 +147,16 @@ void CsvWriter::end_row() {
   row_.push_back('\n');
   if (std::fwrite(row_.data(), 1, row_.size(), f_) != row_.size())
     fail(path_, 0, "", std::string("write failed: ") + std::strerror(errno));
+  if (f_ == stdout) std::fflush(f_);  // a live stream is read as it comes
   row_.clear();
   col_ = 0;
 }
 
 void CsvWriter::close() {
+  if (f_ == stdout) {
+    f_ = nullptr;
+    return;
+  }
   if (f_ && std::fclose(f_) != 0) {
     f_ = nullptr;
     fail(path_, 0, "", std::string("write failed: ") + std::strerror(errno));

@@ -52,6 +52,7 @@ class CsvReader {
 
 // Writes rows with a fixed column set; numbers in a fixed, locale-free format
 // so that the same data give the same bytes.
+// Writes a CSV file; the path "-" is standard output, flushed at each row.
 class CsvWriter {
  public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);

@@ -1,5 +1,7 @@
 #include "common/results_csv.h"
 
+#include <cmath>
+
 #include "common/csv.h"
 
 namespace magdot {
@@ -33,6 +35,27 @@ std::vector<PoseRow> read_poses(const std::string& path) {
     rows.push_back(std::move(p));
   }
   return rows;
+}
+
+AnglesCsvWriter::AnglesCsvWriter(const std::string& path)
+    : out_(path, {"t_s", "joint", "theta_deg", "phi_deg", "sigma_theta_deg", "sigma_phi_deg", "quality",
+                  "chi2_per_dof", "field_mismatch_uT"}) {}
+
+void AnglesCsvWriter::row(double t_s, const std::string& joint, int dof, double theta_deg, double phi_deg,
+                          double sigma_theta_deg, double sigma_phi_deg, unsigned long quality, double chi2_per_dof,
+                          double field_mismatch_uT) {
+  auto put = [&](double v, int decimals) {
+    if (std::isfinite(v)) out_.num(v, decimals); else out_.blank();
+  };
+  out_.num(t_s, 6).str(joint);
+  put(theta_deg, 4);
+  put(dof == 2 ? phi_deg : NAN, 4);
+  put(sigma_theta_deg, 4);
+  put(dof == 2 ? sigma_phi_deg : NAN, 4);
+  out_.integer(static_cast<long>(quality));
+  put(chi2_per_dof, 3);
+  put(field_mismatch_uT, 3);
+  out_.end_row();
 }
 
 }  // namespace magdot

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "common/csv.h"
+
 namespace magdot {
 
 struct AngleRow {
@@ -16,6 +18,21 @@ struct AngleRow {
   long line;
 };
 std::vector<AngleRow> read_angles(const std::string& path);
+
+// The joint angles CSV of `magdot replay` and of the live stream
+// (`magdot echo magdot/joint_angles`): t_s,joint,theta_deg,phi_deg,
+// sigma_theta_deg,sigma_phi_deg,quality,chi2_per_dof,field_mismatch_uT.
+// phi and its sigma are blank for 1-DoF joints, NaN figures blank.
+class AnglesCsvWriter {
+ public:
+  explicit AnglesCsvWriter(const std::string& path);
+  void row(double t_s, const std::string& joint, int dof, double theta_deg, double phi_deg, double sigma_theta_deg,
+           double sigma_phi_deg, unsigned long quality, double chi2_per_dof, double field_mismatch_uT);
+  void close() { out_.close(); }
+
+ private:
+  CsvWriter out_;
+};
 
 struct PoseRow {
   double t_s;

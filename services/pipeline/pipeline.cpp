@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "common/error.h"
+#include "common/results_csv.h"
 #include "tracking/evaluation.h"
 
 namespace magdot::pipeline {
@@ -107,17 +108,12 @@ PipelineCounts Pipeline::track(const std::string& recording, const EstimateSink&
 
 PipelineCounts Pipeline::replay(const std::string& recording, const std::string& angles_out,
                                 const std::function<void(double)>& progress) {
-  CsvWriter out(angles_out, {"t_s", "joint", "theta_deg", "phi_deg", "sigma_theta_deg", "sigma_phi_deg", "quality",
-                             "chi2_per_dof", "field_mismatch_uT"});
+  AnglesCsvWriter out(angles_out);
   const PipelineCounts c = track(
       recording,
       [&](const Joint& j, double t, const tracking::JointEstimate& e) {
-        out.num(t, 6).str(j.id).num(e.angles.theta_deg, 4);
-        if (j.dof == 2) out.num(e.angles.phi_deg, 4); else out.blank();
-        out.num(e.sigma.sigma_theta_deg, 4);
-        if (j.dof == 2) out.num(e.sigma.sigma_phi_deg, 4); else out.blank();
-        out.integer(e.quality).num(e.chi2_per_dof, 3).num(e.field_mismatch_uT, 3);
-        out.end_row();
+        out.row(t, j.id, j.dof, e.angles.theta_deg, e.angles.phi_deg, e.sigma.sigma_theta_deg, e.sigma.sigma_phi_deg,
+                e.quality, e.chi2_per_dof, e.field_mismatch_uT);
       },
       progress);
   out.close();

@@ -7,3 +7,8 @@ add_library(magdot_tracking STATIC
   localizer.cpp
   paper_angles.cpp)
 target_link_libraries(magdot_tracking PUBLIC magdot_common Ceres::ceres)
+
+# The service links the offline pipeline's TrackingStage, so live and
+# offline give the same numbers.
+add_executable(magdot-tracking main.cpp)
+target_link_libraries(magdot-tracking PRIVATE magdot_pipeline magdot_dds)

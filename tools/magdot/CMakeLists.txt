@@ -1,10 +1,11 @@
 add_executable(magdot
   calibrate_verb.cpp
   crlb_verb.cpp
+  echo_verb.cpp
   main.cpp
   progress.cpp
   recording_verb.cpp
   rig_verb.cpp
   simulate_verb.cpp
   track_verbs.cpp)
-target_link_libraries(magdot PRIVATE magdot_acquisition magdot_pipeline magdot_calibration magdot_tracking magdot_common CLI11::CLI11)
+target_link_libraries(magdot PRIVATE magdot_acquisition magdot_pipeline magdot_calibration magdot_tracking magdot_common magdot_dds CLI11::CLI11)

@@ -5,6 +5,7 @@
 #include "common/error.h"
 #include "common/results_csv.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/tracker_options.h"
 #include "progress.h"
 #include "tracking/evaluation.h"
 #include "verbs.h"
@@ -16,41 +17,31 @@ using pipeline::format_counts;
 namespace {
 
 struct TrackOpts {
-  std::string rig, cal, input, out, method = "joint", moment = "fixed", magnet_model = "dipole";
+  std::string rig, cal, input, out;
+  pipeline::TrackerOptions tracker;
 };
 
-void add_track_options(CLI::App* cmd, TrackOpts& o, const char* out_help) {
+void add_track_options(CLI::App* cmd, TrackOpts& o, const char* out_help, bool with_method) {
   cmd->add_option("--rig", o.rig, "Rig YAML file")->required();
   cmd->add_option("--cal", o.cal, "Calibration file (magdot calibrate)");
   cmd->add_option("--input", o.input, "Raw recording (session.csv)")->required();
   cmd->add_option("--out", o.out, out_help)->required();
-  cmd->add_option("--moment", o.moment, "Magnet moment: fixed to the rig's value, or free (paper)")
-      ->check(CLI::IsMember({"fixed", "free"}));
-  cmd->add_option("--magnet-model", o.magnet_model,
-                  "Field model of the magnets: dipole (paper, default) or octupole (dipole and the octupole of the rig's cylinder)")
-      ->check(CLI::IsMember({"octupole", "dipole"}));
+  pipeline::add_tracker_options(cmd, o.tracker, with_method);
 }
 
 constexpr const char* kUncalibrated = " (no --cal: readings used as recorded, own magnet and offsets included)";
-
-tracking::LocalizerOptions localizer_options(const TrackOpts& o) {
-  tracking::LocalizerOptions l;
-  l.fixed_moment = o.moment == "fixed";
-  l.octupole = o.magnet_model == "octupole";
-  return l;
-}
 
 }  // namespace
 
 void add_track_verbs(CLI::App& app) {
   auto lo = std::make_shared<TrackOpts>();
   auto* loc = app.add_subcommand("localize", "Localise every partner magnet in every frame (poses CSV)");
-  add_track_options(loc, *lo, "Magnet poses CSV to write");
+  add_track_options(loc, *lo, "Magnet poses CSV to write", false);
   loc->callback([lo] {
     const Rig rig = load_rig(lo->rig);
     std::optional<calibration::Calibration> cal;
     if (!lo->cal.empty()) cal = calibration::load_calibration(lo->cal);
-    Pipeline p(rig, cal ? &*cal : nullptr, tracking::Method::kJoint, localizer_options(*lo));
+    Pipeline p(rig, cal ? &*cal : nullptr, tracking::Method::kJoint, lo->tracker.localizer());
     Progress progress("localize");
     const PipelineCounts c = p.localize(lo->input, lo->out, [&](double f) { progress.update(f); });
     progress.done();
@@ -59,15 +50,12 @@ void add_track_verbs(CLI::App& app) {
 
   auto ro = std::make_shared<TrackOpts>();
   auto* rep = app.add_subcommand("replay", "Track every joint of a recording (joint angles CSV)");
-  add_track_options(rep, *ro, "Joint angles CSV to write");
-  rep->add_option("--method", ro->method, "Angle estimator: joint (default: one solve of the relative pose) or paper (Eq. 1-10)")
-      ->check(CLI::IsMember({"joint", "paper"}));
+  add_track_options(rep, *ro, "Joint angles CSV to write", true);
   rep->callback([ro] {
     const Rig rig = load_rig(ro->rig);
     std::optional<calibration::Calibration> cal;
     if (!ro->cal.empty()) cal = calibration::load_calibration(ro->cal);
-    Pipeline p(rig, cal ? &*cal : nullptr, ro->method == "paper" ? tracking::Method::kPaper : tracking::Method::kJoint,
-               localizer_options(*ro));
+    Pipeline p(rig, cal ? &*cal : nullptr, ro->tracker.tracking_method(), ro->tracker.localizer());
     Progress progress("replay");
     const PipelineCounts c = p.replay(ro->input, ro->out, [&](double f) { progress.update(f); });
     progress.done();

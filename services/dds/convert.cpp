@@ -1,0 +1,126 @@
+#include "dds/convert.h"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "common/error.h"
+
+namespace magdot::dds {
+namespace {
+
+// The IDL's bounded strings hold 32 characters; a longer id would be cut.
+void check_id(const std::string& id) {
+  if (id.size() > 32) fail("", 0, "id", "'" + id + "' is longer than the 32 characters a topic carries");
+}
+
+msg::UnitFrame frame_msg(const UnitFrame& f, uint64_t seq) {
+  check_id(f.unit);
+  msg::UnitFrame m;
+  m.unit(f.unit);
+  m.seq(seq);
+  m.stamp_ns(to_stamp_ns(f.t_s));
+  m.readings().reserve(f.readings.size());
+  for (const auto& r : f.readings) {
+    msg::SensorReading s;
+    s.sensor(static_cast<uint16_t>(r.sensor));
+    s.bx_uT(static_cast<float>(r.b_uT.x()));
+    s.by_uT(static_cast<float>(r.b_uT.y()));
+    s.bz_uT(static_cast<float>(r.b_uT.z()));
+    s.temp_C(static_cast<float>(r.temp_C));
+    m.readings().push_back(s);
+  }
+  return m;
+}
+
+}  // namespace
+
+int64_t to_stamp_ns(double t_s) { return std::llround(t_s * 1e9); }
+double to_seconds(int64_t stamp_ns) { return static_cast<double>(stamp_ns) * 1e-9; }
+
+msg::UnitFrame raw_frame_msg(const UnitFrame& f, uint64_t seq, const SensorModel& model) {
+  msg::UnitFrame m = frame_msg(f, seq);
+  for (size_t i = 0; i < f.readings.size(); ++i) {
+    bool clipped = false;
+    for (int a = 0; a < 3; ++a) clipped = clipped || model.axis_clipped(f.readings[i].b_uT, a);
+    m.readings()[i].clipped(clipped);
+  }
+  return m;
+}
+
+msg::UnitFrame calibrated_frame_msg(const UnitFrame& f, uint64_t seq) {
+  msg::UnitFrame m = frame_msg(f, seq);
+  for (size_t i = 0; i < f.readings.size(); ++i) {
+    auto& s = m.readings()[i];
+    s.sigma_uT(static_cast<float>(f.readings[i].sigma_uT));
+    s.clipped_axes(f.readings[i].clipped_axes);
+    s.clipped(f.readings[i].clipped_axes != 0);
+  }
+  return m;
+}
+
+UnitFrame from_msg(const msg::UnitFrame& m, const Rig& rig, const std::string& topic) {
+  UnitFrame f;
+  f.unit = m.unit().to_string();
+  f.t_s = to_seconds(m.stamp_ns());
+  const Unit* u = rig.find_unit(f.unit);
+  if (!u) fail(topic, 0, "unit", "unknown unit '" + f.unit + "' (not in " + rig.source + ")");
+  std::vector<bool> seen(u->sensors_mm.size(), false);
+  for (const auto& s : m.readings()) {
+    const std::string where = "unit " + f.unit + " sensor " + std::to_string(s.sensor());
+    if (s.sensor() >= seen.size())
+      fail(topic, 0, "sensor", where + ": out of range (the unit has " + std::to_string(seen.size()) + ")");
+    if (seen[s.sensor()]) fail(topic, 0, "sensor", where + ": repeated in one frame");
+    seen[s.sensor()] = true;
+    SensorReading r;
+    r.sensor = s.sensor();
+    r.b_uT = Eigen::Vector3d(s.bx_uT(), s.by_uT(), s.bz_uT());
+    r.temp_C = s.temp_C();
+    r.sigma_uT = s.sigma_uT();
+    r.clipped_axes = s.clipped_axes();
+    if (!r.b_uT.allFinite() || !std::isfinite(r.temp_C) || !std::isfinite(r.sigma_uT))
+      fail(topic, 0, "readings", where + ": not a finite number");
+    f.readings.push_back(r);
+  }
+  if (f.readings.empty()) fail(topic, 0, "readings", "unit " + f.unit + ": a frame without readings");
+  return f;
+}
+
+msg::JointAngles joint_angles_msg(const Joint& j, double t_s, const tracking::JointEstimate& e) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  check_id(j.id);
+  msg::JointAngles m;
+  m.joint(j.id);
+  m.stamp_ns(to_stamp_ns(t_s));
+  m.dof(static_cast<uint8_t>(j.dof));
+  m.theta_deg(e.angles.theta_deg);
+  m.phi_deg(j.dof == 2 ? e.angles.phi_deg : kNaN);
+  m.sigma_theta_deg(e.sigma.sigma_theta_deg);
+  m.sigma_phi_deg(j.dof == 2 ? e.sigma.sigma_phi_deg : kNaN);
+  m.quality(e.quality);
+  return m;
+}
+
+msg::MagnetPose magnet_pose_msg(const std::string& observer, const std::string& target, double t_s,
+                                const tracking::MagnetEstimate& e) {
+  check_id(observer);
+  check_id(target);
+  msg::MagnetPose m;
+  m.observer(observer);
+  m.target(target);
+  m.stamp_ns(to_stamp_ns(t_s));
+  for (int i = 0; i < 3; ++i) {
+    m.position_mm()[i] = e.position_mm[i];
+    m.moment_dir()[i] = e.moment_dir[i];
+    m.background_uT()[i] = e.background_uT[i];
+  }
+  m.moment_Am2(e.moment_Am2);
+  const int idx[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+  for (int k = 0; k < 6; ++k) m.position_cov_mm2()[k] = e.position_cov_mm2(idx[k][0], idx[k][1]);
+  m.residual_uT(e.residual_uT);
+  m.iterations(static_cast<uint32_t>(e.iterations));
+  m.valid(true);
+  return m;
+}
+
+}  // namespace magdot::dds

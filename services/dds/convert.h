@@ -1,0 +1,30 @@
+#pragma once
+// Between the stage libraries' types and the IDL types of SPEC §6.
+#include <cstdint>
+#include <string>
+
+#include "common/recording.h"
+#include "common/rig.h"
+#include "common/sensor_model.h"
+#include "magdot_idl/magdot.h"
+#include "tracking/joint_tracker.h"
+
+namespace magdot::dds {
+
+int64_t to_stamp_ns(double t_s);
+double to_seconds(int64_t stamp_ns);
+
+// magdot/raw: the readings as read, `clipped` set where an axis is at range.
+msg::UnitFrame raw_frame_msg(const UnitFrame& f, uint64_t seq, const SensorModel& model);
+// magdot/calibrated: the corrected readings with their σ and clipped axes.
+msg::UnitFrame calibrated_frame_msg(const UnitFrame& f, uint64_t seq);
+// Back to a frame, checked against the rig: an unknown unit, a sensor index
+// out of range, a repeated sensor or a non-finite value throws Error naming
+// the topic and the unit.
+UnitFrame from_msg(const msg::UnitFrame& m, const Rig& rig, const std::string& topic);
+
+msg::JointAngles joint_angles_msg(const Joint& j, double t_s, const tracking::JointEstimate& e);
+msg::MagnetPose magnet_pose_msg(const std::string& observer, const std::string& target, double t_s,
+                                const tracking::MagnetEstimate& e);
+
+}  // namespace magdot::dds

@@ -1,0 +1,91 @@
+#include "dds/node.h"
+
+#include <csignal>
+#include <cstdlib>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "common/error.h"
+
+namespace magdot::dds {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) { g_stop = true; }
+
+}  // namespace
+
+int domain_from_env(int given) {
+  if (given >= 0) return given;
+  const char* env = std::getenv("MAGDOT_DOMAIN");
+  if (!env || !*env) return 0;
+  char* end = nullptr;
+  const long d = std::strtol(env, &end, 10);
+  // DDS domains map onto UDP ports: 0..232 is the usable range.
+  if (*end || d < 0 || d > 232) fail("MAGDOT_DOMAIN", 0, "", std::string("not a domain id in 0..232: '") + env + "'");
+  return static_cast<int>(d);
+}
+
+void install_signal_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+bool stop_requested() { return g_stop; }
+void request_stop() { g_stop = true; }
+
+Node::Node(const std::string& name, int domain) : name_(name) {
+  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  qos.name(name);
+  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+  if (!participant_) fail("--domain", 0, "", "cannot create a DDS participant on domain " + std::to_string(domain));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) fail("--domain", 0, "", "cannot create a publisher or subscriber");
+}
+
+Node::~Node() {
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
+  if (fdds::TopicDescription* d = participant_->lookup_topicdescription(name)) return static_cast<fdds::Topic*>(d);
+  type.register_type(participant_);
+  fdds::Topic* t = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::runtime_error("cannot create the topic " + name);
+  return t;
+}
+
+fdds::DataWriterQos Node::writer_qos(Durability d) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  // magdot/calibration carries the whole file, of no fixed size.
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (d == Durability::kStream) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+    q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  }
+  return q;
+}
+
+fdds::DataReaderQos Node::reader_qos(Durability d) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (d == Durability::kStream) {
+    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  } else {
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 1;
+    q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  }
+  return q;
+}
+
+}  // namespace magdot::dds

@@ -1,0 +1,195 @@
+#pragma once
+// The one place besides the service mains that speaks Fast DDS: a node's
+// participant, the topics of SPEC §6 with their QoS, typed writers and
+// readers, and the shutdown signal. The stage libraries never include it.
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+namespace magdot::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+// SPEC §6 topic names.
+inline constexpr const char* kRawTopic = "magdot/raw";
+inline constexpr const char* kCalibratedTopic = "magdot/calibrated";
+inline constexpr const char* kMagnetPoseTopic = "magdot/magnet_pose";
+inline constexpr const char* kJointAnglesTopic = "magdot/joint_angles";
+inline constexpr const char* kSkeletonTopic = "magdot/skeleton";
+inline constexpr const char* kCalibrationTopic = "magdot/calibration";
+inline constexpr const char* kStatusTopic = "magdot/status";
+
+// How a topic keeps its samples.
+enum class Durability {
+  kStream,     // reliable, keep all, volatile: every sample reaches every matched reader
+  kLatched,    // reliable, keep last 1 per instance, transient-local: late joiners get the last
+};
+
+// The domain: `--domain` when given, else MAGDOT_DOMAIN, else 0.
+int domain_from_env(int given = -1);
+
+// SIGINT and SIGTERM set this flag; long loops poll it.
+void install_signal_handlers();
+bool stop_requested();
+void request_stop();
+
+class Node {
+ public:
+  // Throws Error when the participant cannot be created.
+  Node(const std::string& name, int domain);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  const std::string& name() const { return name_; }
+  fdds::DomainParticipant* participant() const { return participant_; }
+  fdds::Publisher* publisher() const { return publisher_; }
+  fdds::Subscriber* subscriber() const { return subscriber_; }
+  // The topic, registering its type on first use.
+  fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
+
+  static fdds::DataWriterQos writer_qos(Durability d);
+  static fdds::DataReaderQos reader_qos(Durability d);
+
+ private:
+  std::string name_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+};
+
+// A typed writer. write() waits while the readers' histories are full (a
+// reliable stream never drops): it returns false only when asked to stop.
+template <typename PubSub>
+class Writer {
+ public:
+  using Sample = typename PubSub::type;
+  Writer(Node& node, const std::string& topic, Durability d = Durability::kStream) : node_(node) {
+    fdds::Topic* t = node.topic(topic, fdds::TypeSupport(new PubSub()));
+    writer_ = node.publisher()->create_datawriter(t, Node::writer_qos(d));
+    if (!writer_) throw std::runtime_error("cannot create a writer on " + topic);
+  }
+  ~Writer() { node_.publisher()->delete_datawriter(writer_); }
+  bool write(Sample& s) {
+    using RC = eprosima::fastrtps::types::ReturnCode_t;
+    while (true) {
+      // The overload with a handle returns a code (the other one a bool).
+      const RC rc = writer_->write(&s, fdds::HANDLE_NIL);
+      if (rc == RC::RETCODE_OK) return true;
+      if (rc != RC::RETCODE_TIMEOUT && rc != RC::RETCODE_OUT_OF_RESOURCES)
+        throw std::runtime_error("writing on " + writer_->get_topic()->get_name() + " failed (DDS return code " +
+                                 std::to_string(rc()) + ")");
+      ++stalls_;  // the readers' histories are full: wait for them
+      if (stop_requested()) return false;
+    }
+  }
+  int matched() const {
+    fdds::PublicationMatchedStatus st;
+    writer_->get_publication_matched_status(st);
+    return st.current_count;
+  }
+  // Waits until `n` readers are matched; false on timeout or stop.
+  bool wait_for_readers(int n, std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (matched() < n) {
+      if (stop_requested() || std::chrono::steady_clock::now() > end) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+  }
+  // Waits until every matched reader has acknowledged what was written.
+  bool flush(std::chrono::milliseconds timeout) {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout.count() / 1000.0)) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+  long stalls() const { return stalls_; }
+
+ private:
+  Node& node_;
+  fdds::DataWriter* writer_ = nullptr;
+  long stalls_ = 0;
+};
+
+// A typed reader: the listener takes every sample into a queue that the
+// node's loop drains with pop(). Samples the middleware reports lost or
+// rejected are counted.
+template <typename PubSub>
+class Reader : private fdds::DataReaderListener {
+ public:
+  using Sample = typename PubSub::type;
+  Reader(Node& node, const std::string& topic, Durability d = Durability::kStream) : node_(node) {
+    fdds::Topic* t = node.topic(topic, fdds::TypeSupport(new PubSub()));
+    reader_ = node.subscriber()->create_datareader(t, Node::reader_qos(d), this);
+    if (!reader_) throw std::runtime_error("cannot create a reader on " + topic);
+  }
+  ~Reader() {
+    reader_->set_listener(nullptr);
+    node_.subscriber()->delete_datareader(reader_);
+  }
+  // The next sample, waiting up to `timeout`; nullopt when none came.
+  std::optional<Sample> pop(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!ready_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return std::nullopt;
+    Sample s = std::move(queue_.front());
+    queue_.pop_front();
+    return s;
+  }
+  long received() const { return received_; }
+  // Samples the middleware reported lost or rejected.
+  long lost() const { return lost_ + rejected_; }
+  int matched() const {
+    fdds::SubscriptionMatchedStatus st;
+    reader_->get_subscription_matched_status(st);
+    return st.current_count;
+  }
+
+ private:
+  void on_data_available(fdds::DataReader* reader) override {
+    Sample s;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        queue_.push_back(s);
+      }
+      ++received_;
+      ready_.notify_one();
+    }
+  }
+  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& st) override { lost_ = st.total_count; }
+  void on_requested_incompatible_qos(fdds::DataReader* r, const fdds::RequestedIncompatibleQosStatus& st) override {
+    std::fprintf(stderr, "%s: a writer of %s offers incompatible QoS (policy %u)\n", node_.name().c_str(),
+                 r->get_topicdescription()->get_name().c_str(), static_cast<unsigned>(st.last_policy_id));
+  }
+  void on_sample_rejected(fdds::DataReader*, const eprosima::fastrtps::SampleRejectedStatus& st) override {
+    rejected_ = st.total_count;
+  }
+
+  Node& node_;
+  fdds::DataReader* reader_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<Sample> queue_;
+  std::atomic<long> received_{0}, lost_{0}, rejected_{0};
+};
+
+}  // namespace magdot::dds

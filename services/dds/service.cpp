@@ -1,0 +1,40 @@
+#include "dds/service.h"
+
+#include <cstdio>
+#include <exception>
+
+#include "common/error.h"
+#include "dds/node.h"
+
+namespace magdot::dds {
+
+void add_service_options(CLI::App& app, ServiceOptions& o) {
+  app.add_option("--domain", o.domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, 232));
+  app.add_option("--wait-subscribers", o.wait_subscribers,
+                 "Readers of this service's output to wait for before taking input, so that nothing is "
+                 "published before anyone listens (default 0: start at once)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for them before giving up (default 30)")
+      ->check(CLI::PositiveNumber);
+}
+
+int run_service(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  install_signal_handlers();
+  try {
+    body();
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: internal error: %s\n", app.get_name().c_str(), e.what());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace magdot::dds

@@ -1,0 +1,24 @@
+#pragma once
+// What every service main shares: the common options, error handling with
+// one-line reasons and exit codes like the magdot tool's, and the signals.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace magdot::dds {
+
+struct ServiceOptions {
+  int domain = -1;           // -1: MAGDOT_DOMAIN, else 0
+  int wait_subscribers = 0;  // readers to wait for before taking input
+  double wait_timeout_s = 30.0;
+};
+
+// Adds --domain, --wait-subscribers and --wait-timeout to `app`.
+void add_service_options(CLI::App& app, ServiceOptions& o);
+
+// Parses, installs the signal handlers and runs `body`; returns the exit
+// code: 0, 1 for bad input (magdot::Error, one line on stderr), CLI11's
+// non-zero code for a usage error, 3 for anything else.
+int run_service(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
+
+}  // namespace magdot::dds

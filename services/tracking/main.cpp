@@ -1,0 +1,97 @@
+// magdot-tracking: takes calibrated unit frames from magdot/calibrated and
+// the calibration in force from magdot/calibration, tracks every joint of
+// the rig with the same TrackingStage as `magdot replay`, and publishes
+// magdot/joint_angles and, where a unit localised its partner's magnet,
+// magdot/magnet_pose.
+#include <chrono>
+#include <cstdio>
+#include <deque>
+
+#include "calibration/calibration_file.h"
+#include "common/error.h"
+#include "common/rig.h"
+#include "dds/convert.h"
+#include "dds/node.h"
+#include "dds/service.h"
+#include "dds/status.h"
+#include "pipeline/pipeline.h"
+#include "pipeline/tracker_options.h"
+
+namespace magdot {
+
+int service_main(int argc, char** argv) {
+  CLI::App app{"MagDot tracking service: magdot/calibrated -> magdot/joint_angles, magdot/magnet_pose",
+               "magdot-tracking"};
+  dds::ServiceOptions so;
+  pipeline::TrackerOptions to;
+  std::string rig_path;
+  app.add_option("--rig", rig_path, "Rig YAML file")->required()->check(CLI::ExistingFile);
+  pipeline::add_tracker_options(&app, to, true);
+  dds::add_service_options(app, so);
+  return dds::run_service(app, argc, argv, [&] {
+    const Rig rig = load_rig(rig_path);
+    dds::Node node("magdot-tracking", dds::domain_from_env(so.domain));
+    dds::StatusReporter status(node, "tracking");
+    dds::Writer<msg::JointAnglesPubSubType> angles_out(node, dds::kJointAnglesTopic);
+    dds::Writer<msg::MagnetPosePubSubType> poses_out(node, dds::kMagnetPoseTopic);
+    if (so.wait_subscribers > 0 &&
+        !angles_out.wait_for_readers(so.wait_subscribers, std::chrono::milliseconds(long(so.wait_timeout_s * 1000))))
+      fail("", 0, "--wait-subscribers",
+           "fewer than " + std::to_string(so.wait_subscribers) + " readers of magdot/joint_angles");
+    dds::Reader<msg::CalibrationDocPubSubType> cal_in(node, dds::kCalibrationTopic, dds::Durability::kLatched);
+    dds::Reader<msg::UnitFramePubSubType> in(node, dds::kCalibratedTopic);
+
+    // Frames wait for the calibration in force: its skin correction and
+    // background references change the estimates.
+    std::fprintf(stderr, "magdot-tracking: waiting for %s\n", dds::kCalibrationTopic);
+    std::optional<msg::CalibrationDoc> doc;
+    while (!doc && !dds::stop_requested()) doc = cal_in.pop(std::chrono::milliseconds(100));
+    if (!doc) return;
+    std::optional<calibration::Calibration> cal;
+    if (!doc->yaml().empty()) {
+      cal = calibration::parse_calibration(doc->yaml(), std::string(dds::kCalibrationTopic) + " (" + doc->source() + ")");
+      cal->check_against(rig);
+    }
+    std::fprintf(stderr, "magdot-tracking: calibration %s\n", doc->yaml().empty() ? "none (uncorrected frames)" : doc->source().c_str());
+
+    dds::Counters c;
+    pipeline::TrackingStage stage(rig, cal ? &*cal : nullptr, to.tracking_method(), to.localizer(),
+                                  [&](const Joint& j, double t, const tracking::JointEstimate& e) {
+                                    msg::JointAngles m = dds::joint_angles_msg(j, t, e);
+                                    if (angles_out.write(m)) ++c.published;
+                                    const std::pair<const std::optional<tracking::MagnetEstimate>*, bool> seen[] = {
+                                        {&e.seen_by_proximal, true}, {&e.seen_by_distal, false}};
+                                    for (const auto& [pose, prox] : seen) {
+                                      if (!*pose) continue;
+                                      msg::MagnetPose p = dds::magnet_pose_msg(prox ? j.proximal : j.distal,
+                                                                              prox ? j.distal : j.proximal, t, **pose);
+                                      poses_out.write(p);
+                                    }
+                                  });
+    auto sync = [&] {
+      const auto& k = stage.counts();
+      c.dropped = static_cast<unsigned long long>(k.unpaired + k.unsolved) + in.lost();
+    };
+    while (!dds::stop_requested()) {
+      const auto m = in.pop(std::chrono::milliseconds(100));
+      sync();
+      status.tick(c);
+      if (!m) continue;
+      ++c.received;
+      try {
+        stage.feed(dds::from_msg(*m, rig, dds::kCalibratedTopic));
+      } catch (const Error& e) {
+        c.refuse("magdot-tracking", e.what());
+      }
+    }
+    stage.finish();
+    sync();
+    angles_out.flush(std::chrono::seconds(5));
+    std::fprintf(stderr, "magdot-tracking: %s\n", pipeline::format_counts(stage.counts()).c_str());
+    status.final(c);
+  });
+}
+
+}  // namespace magdot
+
+int main(int argc, char** argv) { return magdot::service_main(argc, argv); }

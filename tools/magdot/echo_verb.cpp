@@ -1,0 +1,156 @@
+// magdot echo TOPIC: subscribes to one topic of SPEC §6 and writes what
+// arrives as CSV: joint angles in the replay format (so `magdot eval` reads
+// a live stream), unit frames as a raw recording (so `magdot replay` reads
+// them), magnet poses, skeleton segments, status lines.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "common/csv.h"
+#include "common/error.h"
+#include "common/recording.h"
+#include "common/results_csv.h"
+#include "dds/convert.h"
+#include "dds/node.h"
+#include "magdot_idl/magdotPubSubTypes.h"
+#include "verbs.h"
+
+namespace magdot::cli {
+namespace {
+
+std::string no_commas(std::string s) {
+  for (char& c : s)
+    if (c == ',' || c == '\n') c = ';';
+  return s;
+}
+
+struct EchoOpts {
+  std::string topic, out = "-";
+  long count = 0;
+  double idle_s = 0, timeout_s = 0;
+  int domain = -1;
+};
+
+// Takes samples until --count are in, --idle seconds pass without one (after
+// the first), --timeout seconds pass in all, or a signal; returns how many.
+template <typename PubSub, typename Write>
+long take(const EchoOpts& o, Write write) {
+  dds::Node node("magdot-echo", dds::domain_from_env(o.domain));
+  const bool latched = o.topic == dds::kCalibrationTopic || o.topic == dds::kStatusTopic;
+  dds::Reader<PubSub> reader(node, o.topic, latched ? dds::Durability::kLatched : dds::Durability::kStream);
+  const auto start = std::chrono::steady_clock::now();
+  auto last = start;
+  long n = 0;
+  while (!dds::stop_requested() && (o.count == 0 || n < o.count)) {
+    const auto now = std::chrono::steady_clock::now();
+    if (o.timeout_s > 0 && now - start > std::chrono::duration<double>(o.timeout_s)) break;
+    if (o.idle_s > 0 && n > 0 && now - last > std::chrono::duration<double>(o.idle_s)) break;
+    auto s = reader.pop(std::chrono::milliseconds(50));
+    if (!s) continue;
+    write(*s);
+    ++n;
+    last = std::chrono::steady_clock::now();
+  }
+  if (reader.lost() > 0) std::fprintf(stderr, "magdot echo: %ld samples lost on %s\n", reader.lost(), o.topic.c_str());
+  return n;
+}
+
+long echo(const EchoOpts& o) {
+  const std::string& t = o.topic;
+  if (t == dds::kJointAnglesTopic) {
+    AnglesCsvWriter out(o.out);
+    const long n = take<msg::JointAnglesPubSubType>(o, [&](const msg::JointAngles& a) {
+      out.row(dds::to_seconds(a.stamp_ns()), a.joint().to_string(), a.dof(), a.theta_deg(), a.phi_deg(), a.sigma_theta_deg(),
+              a.sigma_phi_deg(), a.quality(), NAN, NAN);
+    });
+    out.close();
+    return n;
+  }
+  if (t == dds::kRawTopic || t == dds::kCalibratedTopic) {
+    RawRecordingWriter out(o.out);
+    const long n = take<msg::UnitFramePubSubType>(o, [&](const msg::UnitFrame& m) {
+      UnitFrame f;
+      f.unit = m.unit().to_string();
+      f.t_s = dds::to_seconds(m.stamp_ns());
+      for (const auto& s : m.readings())
+        f.readings.push_back({s.sensor(), Eigen::Vector3d(s.bx_uT(), s.by_uT(), s.bz_uT()), s.temp_C(), 0.0, 0});
+      out.write(f);
+    });
+    out.close();
+    return n;
+  }
+  if (t == dds::kMagnetPoseTopic) {
+    CsvWriter out(o.out, {"t_s", "observer", "target", "x_mm", "y_mm", "z_mm", "mx", "my", "mz", "moment_Am2",
+                          "residual_uT", "iterations"});
+    const long n = take<msg::MagnetPosePubSubType>(o, [&](const msg::MagnetPose& p) {
+      out.num(dds::to_seconds(p.stamp_ns()), 6).str(p.observer().to_string()).str(p.target().to_string());
+      for (double v : p.position_mm()) out.num(v, 4);
+      for (double v : p.moment_dir()) out.num(v, 6);
+      out.num(p.moment_Am2(), 5).num(p.residual_uT(), 4).integer(p.iterations());
+      out.end_row();
+    });
+    out.close();
+    return n;
+  }
+  if (t == dds::kSkeletonTopic) {
+    CsvWriter out(o.out, {"t_s", "body", "segment", "x_mm", "y_mm", "z_mm", "qw", "qx", "qy", "qz"});
+    const long n = take<msg::SkeletonPubSubType>(o, [&](const msg::Skeleton& s) {
+      for (const auto& seg : s.segments()) {
+        out.num(dds::to_seconds(s.stamp_ns()), 6).str(s.body().to_string()).str(seg.segment().to_string());
+        for (double v : seg.position_mm()) out.num(v, 3);
+        for (double v : seg.orientation_wxyz()) out.num(v, 6);
+        out.end_row();
+      }
+    });
+    out.close();
+    return n;
+  }
+  if (t == dds::kStatusTopic) {
+    CsvWriter out(o.out, {"service", "rate_hz", "received", "published", "dropped", "errors", "last_error"});
+    const long n = take<msg::StatusPubSubType>(o, [&](const msg::Status& s) {
+      out.str(s.service().to_string()).num(s.rate_hz(), 1).integer(long(s.received())).integer(long(s.published()));
+      out.integer(long(s.dropped())).integer(long(s.errors())).str(no_commas(s.last_error().to_string()));
+      out.end_row();
+    });
+    out.close();
+    return n;
+  }
+  if (t == dds::kCalibrationTopic) {
+    std::FILE* f = o.out == "-" ? stdout : std::fopen(o.out.c_str(), "w");
+    if (!f) fail(o.out, 0, "", "cannot write");
+    const long n = take<msg::CalibrationDocPubSubType>(o, [&](const msg::CalibrationDoc& d) {
+      std::fprintf(f, "# from %s\n%s", d.source().empty() ? "(no calibration)" : d.source().c_str(), d.yaml().c_str());
+      std::fflush(f);
+    });
+    if (f != stdout) std::fclose(f);
+    return n;
+  }
+  fail("", 0, "TOPIC", "unknown topic '" + t + "'");
+}
+
+}  // namespace
+
+void add_echo_verb(CLI::App& app) {
+  auto o = std::make_shared<EchoOpts>();
+  auto* cmd = app.add_subcommand("echo", "Subscribe to a MagDot topic and write what arrives as CSV");
+  cmd->add_option("TOPIC", o->topic, "magdot/raw, magdot/calibrated, magdot/magnet_pose, magdot/joint_angles, "
+                                     "magdot/skeleton, magdot/calibration or magdot/status")
+      ->required()
+      ->check(CLI::IsMember({dds::kRawTopic, dds::kCalibratedTopic, dds::kMagnetPoseTopic, dds::kJointAnglesTopic,
+                             dds::kSkeletonTopic, dds::kCalibrationTopic, dds::kStatusTopic}));
+  cmd->add_option("--out", o->out, "File to write (default -: standard output)");
+  cmd->add_option("--count", o->count, "Stop after this many samples (default 0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--idle", o->idle_s, "Stop when no sample came for this many seconds, after the first")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--timeout", o->timeout_s, "Stop after this many seconds in all (default 0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--domain", o->domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, 232));
+  cmd->callback([o] {
+    dds::install_signal_handlers();
+    const long n = echo(*o);
+    std::fprintf(stderr, "magdot echo: %ld samples from %s\n", n, o->topic.c_str());
+  });
+}
+
+}  // namespace magdot::cli
