@@ -34,3 +34,4 @@ add_test(NAME AccuracyTableScript
 set_tests_properties(AccuracyTableScript PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "\\| knee_gait \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| 1\\.[01][0-9] \\|")
 magdot_test(dds_test SOURCES dds/dds_test.cpp LIBS magdot_dds)
+magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration)

@@ -3,6 +3,7 @@
 // FrameCorrector as `magdot replay`), publishes them on magdot/calibrated,
 // and the calibration in force on magdot/calibration (transient-local).
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 
 #include "calibration/calibration_file.h"
@@ -52,11 +53,13 @@ int service_main(int argc, char** argv) {
       fail("", 0, "--wait-subscribers", "fewer than " + std::to_string(so.wait_subscribers) + " readers of magdot/calibrated");
     dds::Reader<msg::UnitFramePubSubType> in(node, dds::kRawTopic);
     dds::Counters c;
+    dds::SequenceGaps gaps;
     while (!dds::stop_requested()) {
       const auto m = in.pop(std::chrono::milliseconds(100));
       status.tick(c);
       if (!m) continue;
       ++c.received;
+      c.dropped += gaps.feed(m->unit().to_string(), m->seq());
       try {
         UnitFrame f = dds::from_msg(*m, rig, dds::kRawTopic);
         corrector.apply(f);
@@ -66,7 +69,7 @@ int service_main(int argc, char** argv) {
         c.refuse("magdot-calibration", e.what());
       }
     }
-    c.dropped += in.lost();
+    if (in.lost() > 0) std::fprintf(stderr, "magdot-calibration: the middleware reported %ld samples lost\n", in.lost());
     out.flush(std::chrono::seconds(5));
     status.final(c);
   });

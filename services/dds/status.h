@@ -1,7 +1,9 @@
 #pragma once
 // magdot/status: what every service reports about itself, about once a
 // second and when it stops, and the same line on stderr at the end.
+#include <algorithm>
 #include <chrono>
+#include <map>
 #include <string>
 
 #include "dds/node.h"
@@ -12,13 +14,32 @@ namespace magdot::dds {
 struct Counters {
   unsigned long long received = 0;   // samples taken from the input topics
   unsigned long long published = 0;  // samples written
-  unsigned long long dropped = 0;    // received but giving no output, for a counted reason
+  unsigned long long dropped = 0;    // missing upstream (sequence gaps), or received but giving no output
   unsigned long long errors = 0;     // received but refused (bad input); see last_error
   std::string last_error;
 
   // Counts a refused sample: every reason is kept as last_error, the first
   // few also go to stderr, one line each, so a bad stream does not flood it.
   void refuse(const std::string& service, const std::string& reason);
+};
+
+// Frames lost upstream, from the gaps in each unit's sequence numbers (the
+// acquisition numbers every unit's frames from 0; calibration keeps them).
+class SequenceGaps {
+ public:
+  // The frames missing before this one (0 when none).
+  unsigned long long feed(const std::string& unit, unsigned long long seq) {
+    auto [it, fresh] = next_.try_emplace(unit, seq);
+    const unsigned long long missing = !fresh && seq > it->second ? seq - it->second : 0;
+    it->second = std::max(it->second, seq + 1);
+    total_ += missing;
+    return missing;
+  }
+  unsigned long long total() const { return total_; }
+
+ private:
+  std::map<std::string, unsigned long long> next_;
+  unsigned long long total_ = 0;
 };
 
 class StatusReporter {

@@ -55,6 +55,7 @@ int service_main(int argc, char** argv) {
     std::fprintf(stderr, "magdot-tracking: calibration %s\n", doc->yaml().empty() ? "none (uncorrected frames)" : doc->source().c_str());
 
     dds::Counters c;
+    dds::SequenceGaps gaps;
     pipeline::TrackingStage stage(rig, cal ? &*cal : nullptr, to.tracking_method(), to.localizer(),
                                   [&](const Joint& j, double t, const tracking::JointEstimate& e) {
                                     msg::JointAngles m = dds::joint_angles_msg(j, t, e);
@@ -70,7 +71,7 @@ int service_main(int argc, char** argv) {
                                   });
     auto sync = [&] {
       const auto& k = stage.counts();
-      c.dropped = static_cast<unsigned long long>(k.unpaired + k.unsolved) + in.lost();
+      c.dropped = static_cast<unsigned long long>(k.unpaired + k.unsolved) + gaps.total();
     };
     while (!dds::stop_requested()) {
       const auto m = in.pop(std::chrono::milliseconds(100));
@@ -78,6 +79,7 @@ int service_main(int argc, char** argv) {
       status.tick(c);
       if (!m) continue;
       ++c.received;
+      gaps.feed(m->unit().to_string(), m->seq());
       try {
         stage.feed(dds::from_msg(*m, rig, dds::kCalibratedTopic));
       } catch (const Error& e) {
@@ -87,7 +89,9 @@ int service_main(int argc, char** argv) {
     stage.finish();
     sync();
     angles_out.flush(std::chrono::seconds(5));
-    std::fprintf(stderr, "magdot-tracking: %s\n", pipeline::format_counts(stage.counts()).c_str());
+    std::fprintf(stderr, "magdot-tracking: %s, %llu missing upstream\n", pipeline::format_counts(stage.counts()).c_str(),
+                 gaps.total());
+    if (in.lost() > 0) std::fprintf(stderr, "magdot-tracking: the middleware reported %ld samples lost\n", in.lost());
     status.final(c);
   });
 }

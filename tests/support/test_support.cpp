@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -57,31 +58,45 @@ std::string error_of(const std::function<void()>& f) {
   return "(no error)";
 }
 
-RunResult run_magdot(const std::vector<std::string>& args) {
+Process::Process(const std::string& program, const std::vector<std::string>& args) {
   const std::string dir = scratch_dir("run_" + std::to_string(std::rand()));
-  const std::string out_path = dir + "/out", err_path = dir + "/err";
-  pid_t pid = ::fork();
-  if (pid == 0) {
+  out_path_ = dir + "/out";
+  err_path_ = dir + "/err";
+  std::string bin = program.find('/') == std::string::npos
+                        ? std::filesystem::path(MAGDOT_BIN).parent_path().string() + "/" + program
+                        : program;
+  pid_ = ::fork();
+  if (pid_ == 0) {
     std::vector<char*> argv;
-    std::string bin = MAGDOT_BIN;
     argv.push_back(bin.data());
     std::vector<std::string> copy = args;
     for (auto& a : copy) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (!std::freopen(out_path.c_str(), "w", stdout) || !std::freopen(err_path.c_str(), "w", stderr))
+    if (!std::freopen(out_path_.c_str(), "w", stdout) || !std::freopen(err_path_.c_str(), "w", stderr))
       ::_exit(126);
     ::execv(bin.c_str(), argv.data());
     ::_exit(127);
   }
-  RunResult r;
+}
+
+Process::~Process() {
+  if (!done_) finish(true);
+}
+
+RunResult Process::finish(bool terminate) {
+  if (done_) return result_;
+  if (terminate) ::kill(pid_, SIGTERM);
   int status = 0;
   struct rusage usage {};
-  ::wait4(pid, &status, 0, &usage);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.peak_rss_kb = usage.ru_maxrss;
-  r.out = read_file(out_path);
-  r.err = read_file(err_path);
-  return r;
+  ::wait4(pid_, &status, 0, &usage);
+  result_.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result_.peak_rss_kb = usage.ru_maxrss;
+  result_.out = read_file(out_path_);
+  result_.err = read_file(err_path_);
+  done_ = true;
+  return result_;
 }
+
+RunResult run_magdot(const std::vector<std::string>& args) { return Process(MAGDOT_BIN, args).finish(); }
 
 }  // namespace magdot::test

@@ -24,4 +24,22 @@ struct RunResult {
 // Runs build/bin/magdot with the given arguments.
 RunResult run_magdot(const std::vector<std::string>& args);
 
+// A program of build/bin (a service, the tool) running in the background,
+// its output going to files; for tests that start real processes.
+class Process {
+ public:
+  Process(const std::string& program, const std::vector<std::string>& args);
+  ~Process();  // terminates it if still running
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+  // Waits for it to end (SIGTERM first when `terminate`), returns the result.
+  RunResult finish(bool terminate = false);
+
+ private:
+  int pid_ = -1;
+  std::string out_path_, err_path_;
+  bool done_ = false;
+  RunResult result_;
+};
+
 }  // namespace magdot::test

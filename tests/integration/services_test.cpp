@@ -1,0 +1,150 @@
+// The DDS services as real processes on this host: acquisition replays a
+// simulated elbow session, calibration and tracking run as in deployment,
+// `magdot echo` records the joint angles. The live stream must carry every
+// frame and give the numbers `magdot replay` gives offline.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <algorithm>
+#include <sstream>
+
+#include "common/results_csv.h"
+#include "support/test_support.h"
+
+namespace magdot::test {
+namespace {
+
+// One domain per test process, so concurrent test binaries do not meet.
+std::string domain() { return std::to_string(150 + ::getpid() % 80); }
+
+struct Elbow {
+  std::string dir, rig, session, cal, truth;
+};
+
+// A short elbow session, calibrated like the main job.
+const Elbow& elbow() {
+  static const Elbow e = [] {
+    Elbow x;
+    x.dir = scratch_dir("services");
+    x.rig = source_path("config/rigs/elbow.yaml");
+    write_file(x.dir + "/s.yaml",
+               "seed: 11\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 6, cycles: 2}}]}\n"
+               "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
+    EXPECT_EQ(run_magdot({"simulate", "--rig", x.rig, "--scenario", x.dir + "/s.yaml", "--out", x.dir}).exit_code, 0);
+    x.session = x.dir + "/session.csv";
+    x.truth = x.dir + "/truth.csv";
+    x.cal = x.dir + "/cal.yaml";
+    EXPECT_EQ(run_magdot({"calibrate", "thermal", "--rig", x.rig, "--input", x.dir + "/thermal.csv", "--out", x.cal}).exit_code, 0);
+    EXPECT_EQ(run_magdot({"calibrate", "iron", "--rig", x.rig, "--input", x.dir + "/iron.csv", "--cal", x.cal, "--out", x.cal}).exit_code, 0);
+    EXPECT_EQ(run_magdot({"calibrate", "bias", "--rig", x.rig, "--input", x.dir + "/bias.csv", "--cal", x.cal, "--out", x.cal}).exit_code, 0);
+    return x;
+  }();
+  return e;
+}
+
+long count_in(const std::string& text, const std::string& service, const std::string& what) {
+  // "<service>: N received, N published, N dropped, N errors"
+  const auto at = text.rfind("\n" + service + ": ") == std::string::npos ? text.find(service + ": ")
+                                                                         : text.rfind("\n" + service + ": ") + 1;
+  if (at == std::string::npos || (at > 0 && text[at - 1] != '\n')) return -1;
+  const auto line = text.substr(at, text.find('\n', at) - at);
+  const auto w = line.find(" " + what);
+  if (w == std::string::npos) return -1;
+  const auto start = line.rfind(' ', w - 1) + 1;
+  return std::stol(line.substr(start, w - start));
+}
+
+TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
+  const Elbow& e = elbow();
+  const std::string live = e.dir + "/live.csv", offline = e.dir + "/offline.csv";
+  const RunResult rep = run_magdot({"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", offline});
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  // "<file>: N unit frames, ..."
+  const auto colon = rep.out.find(": ");
+  const long recorded = std::stol(rep.out.substr(colon + 2));
+
+  const std::string d = domain();
+  // Each stage waits for its reader downstream before taking input, so no
+  // sample is published before someone listens.
+  Process echo("magdot", {"echo", "magdot/joint_angles", "--domain", d, "--idle", "5", "--timeout", "120", "--out", live});
+  Process tracking("magdot-tracking", {"--rig", e.rig, "--domain", d, "--wait-subscribers", "1"});
+  Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--domain", d, "--wait-subscribers", "1"});
+  Process acquisition("magdot-acquisition",
+                      {"--rig", e.rig, "--input", e.session, "--speed", "0", "--domain", d, "--wait-subscribers", "1"});
+  const RunResult acq = acquisition.finish();
+  ASSERT_EQ(acq.exit_code, 0) << acq.err;
+  const RunResult ech = echo.finish();
+  ASSERT_EQ(ech.exit_code, 0) << ech.err;
+  const RunResult trk = tracking.finish(true), cal = calibration.finish(true);
+  ASSERT_EQ(trk.exit_code, 0) << trk.err;
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+
+  const long frames = count_in(acq.err, "acquisition", "published");
+  EXPECT_EQ(frames, recorded);
+  EXPECT_GT(frames, 1000);  // two units, 12 s at 50 Hz
+  EXPECT_EQ(count_in(cal.err, "calibration", "received"), frames) << cal.err;
+  EXPECT_EQ(count_in(cal.err, "calibration", "published"), frames) << cal.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "received"), frames) << trk.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "errors"), 0) << trk.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "dropped"), 0) << trk.err;
+  EXPECT_EQ(count_in(cal.err, "calibration", "dropped"), 0) << cal.err;
+
+  const auto a = read_angles(live), b = read_angles(offline);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(count_in(trk.err, "tracking", "published"), static_cast<long>(b.size())) << trk.err;
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].joint, b[i].joint);
+    ASSERT_DOUBLE_EQ(a[i].t_s, b[i].t_s);
+    worst = std::max(worst, std::abs(a[i].theta_deg - b[i].theta_deg));
+  }
+  // The topics carry readings as float: the angles agree to the CSV's 1e-4°.
+  EXPECT_LE(worst, 2e-4);
+  // The quality flags agree too: the same pipeline ran.
+  const std::string la = read_file(live), lb = read_file(offline);
+  auto quality_column = [](const std::string& csv) {
+    std::vector<std::string> q;
+    std::stringstream ss(csv);
+    std::string line;
+    std::getline(ss, line);
+    while (std::getline(ss, line)) {
+      std::stringstream ls(line);
+      std::string f;
+      for (int i = 0; i < 7 && std::getline(ls, f, ','); ++i) {}
+      q.push_back(f);
+    }
+    return q;
+  };
+  EXPECT_EQ(quality_column(la), quality_column(lb));
+}
+
+TEST(Services, BadInputIsRefusedInOneLine) {
+  const Elbow& e = elbow();
+  const std::string other = source_path("config/rigs/knee.yaml");
+  // A calibration of the elbow's units against the knee rig.
+  RunResult r = Process("magdot-calibration", {"--rig", other, "--cal", e.cal, "--domain", domain()}).finish();
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("units.elbow_"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+
+  r = Process("magdot-acquisition", {"--rig", e.rig, "--domain", domain()}).finish();
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("--input"), std::string::npos) << r.err;
+
+  // A session recorded from the knee's units is refused before anything is published.
+  r = Process("magdot-acquisition", {"--rig", other, "--input", e.session, "--speed", "0", "--domain", domain()}).finish();
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("session.csv"), std::string::npos) << r.err;
+
+  r = Process("magdot-tracking", {"--rig", e.rig, "--method", "magic", "--domain", domain()}).finish();
+  EXPECT_NE(r.exit_code, 0);
+  for (const char* service : {"magdot-acquisition", "magdot-calibration", "magdot-tracking"}) {
+    r = Process(service, {"--help"}).finish();
+    EXPECT_EQ(r.exit_code, 0) << service;
+    EXPECT_NE(r.out.find("--domain"), std::string::npos) << service;
+  }
+}
+
+}  // namespace
+}  // namespace magdot::test
