@@ -9,7 +9,7 @@ function(magdot_test name)
     MAGDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MAGDOT_BIN="${CMAKE_BINARY_DIR}/bin/magdot")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS "${T_LABELS}")
 endfunction()
 
 magdot_test(common_test
@@ -35,3 +35,4 @@ set_tests_properties(AccuracyTableScript PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "\\| knee_gait \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| 1\\.[01][0-9] \\|")
 magdot_test(dds_test SOURCES dds/dds_test.cpp LIBS magdot_dds)
 magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration)
+magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)

@@ -12,6 +12,17 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
+// A stream keeps up to this many unacknowledged samples per instance (unit,
+// joint) before write() waits: a few seconds of a 200 Hz unit.
+constexpr int32_t kStreamDepth = 2000;
+constexpr int32_t kMaxInstances = 64;
+
+void stream_limits(fdds::ResourceLimitsQosPolicy& r) {
+  r.max_instances = kMaxInstances;
+  r.max_samples_per_instance = kStreamDepth;
+  r.max_samples = kMaxInstances * kStreamDepth;
+}
+
 extern "C" void on_signal(int) { g_stop = true; }
 
 }  // namespace
@@ -62,9 +73,13 @@ fdds::DataWriterQos Node::writer_qos(Durability d) {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   // magdot/calibration carries the whole file, of no fixed size.
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  // Acknowledgements free the writer's history: ask for them often, so a
+  // fast stream does not wait on the default 3 s heartbeat.
+  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   if (d == Durability::kStream) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    stream_limits(q.resource_limits());
   } else {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
@@ -80,6 +95,7 @@ fdds::DataReaderQos Node::reader_qos(Durability d) {
   if (d == Durability::kStream) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+    stream_limits(q.resource_limits());
   } else {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;

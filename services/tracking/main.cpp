@@ -15,6 +15,7 @@
 #include "dds/service.h"
 #include "dds/status.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/time_order.h"
 #include "pipeline/tracker_options.h"
 
 namespace magdot {
@@ -69,6 +70,12 @@ int service_main(int argc, char** argv) {
                                       poses_out.write(p);
                                     }
                                   });
+    // Frames go to the stage in time order across units, as replay reads them.
+    std::vector<std::string> units;
+    for (const auto& j : rig.joints) units.push_back(j.proximal), units.push_back(j.distal);
+    constexpr size_t kMaxHeld = 4096;
+    pipeline::TimeOrderBuffer order(units, kMaxHeld, [&](const UnitFrame& f) { stage.feed(f); });
+    auto last_frame = std::chrono::steady_clock::now();
     auto sync = [&] {
       const auto& k = stage.counts();
       c.dropped = static_cast<unsigned long long>(k.unpaired + k.unsolved) + gaps.total();
@@ -77,20 +84,26 @@ int service_main(int argc, char** argv) {
       const auto m = in.pop(std::chrono::milliseconds(100));
       sync();
       status.tick(c);
-      if (!m) continue;
+      if (!m) {
+        // Half a second without frames: a unit went quiet; do not hold the others.
+        if (order.pending() && std::chrono::steady_clock::now() - last_frame > std::chrono::milliseconds(500)) order.flush();
+        continue;
+      }
+      last_frame = std::chrono::steady_clock::now();
       ++c.received;
       gaps.feed(m->unit().to_string(), m->seq());
       try {
-        stage.feed(dds::from_msg(*m, rig, dds::kCalibratedTopic));
+        order.push(dds::from_msg(*m, rig, dds::kCalibratedTopic));
       } catch (const Error& e) {
         c.refuse("magdot-tracking", e.what());
       }
     }
+    order.flush();
     stage.finish();
     sync();
     angles_out.flush(std::chrono::seconds(5));
-    std::fprintf(stderr, "magdot-tracking: %s, %llu missing upstream\n", pipeline::format_counts(stage.counts()).c_str(),
-                 gaps.total());
+    std::fprintf(stderr, "magdot-tracking: %s, %llu missing upstream, %ld out of time order\n",
+                 pipeline::format_counts(stage.counts()).c_str(), gaps.total(), order.late());
     if (in.lost() > 0) std::fprintf(stderr, "magdot-tracking: the middleware reported %ld samples lost\n", in.lost());
     status.final(c);
   });

@@ -67,7 +67,7 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
   const std::string d = domain();
   // Each stage waits for its reader downstream before taking input, so no
   // sample is published before someone listens.
-  Process echo("magdot", {"echo", "magdot/joint_angles", "--domain", d, "--idle", "5", "--timeout", "120", "--out", live});
+  Process echo("magdot", {"echo", "magdot/joint_angles", "--domain", d, "--idle", "2", "--timeout", "120", "--out", live});
   Process tracking("magdot-tracking", {"--rig", e.rig, "--domain", d, "--wait-subscribers", "1"});
   Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--domain", d, "--wait-subscribers", "1"});
   Process acquisition("magdot-acquisition",

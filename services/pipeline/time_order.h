@@ -1,0 +1,44 @@
+#pragma once
+// Puts unit frames back in time order. The tracking stage pairs each unit's
+// frames with its partner's in time order, as a recording gives them; over
+// DDS each unit's frames keep their order, but the units' streams may come
+// interleaved differently (a reader takes what it holds instance by
+// instance). A frame is released once every unit has shown a frame at or
+// after its time, or when the buffer is full or flushed (a unit gone quiet).
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "common/recording.h"
+
+namespace magdot::pipeline {
+
+class TimeOrderBuffer {
+ public:
+  using Sink = std::function<void(const UnitFrame&)>;
+  // `units`: the units whose streams are merged; `max_pending`: frames held
+  // at most before the earliest is released regardless.
+  TimeOrderBuffer(const std::vector<std::string>& units, size_t max_pending, Sink sink);
+  void push(UnitFrame f);
+  // Releases everything held, in time order.
+  void flush();
+  size_t pending() const { return held_.size(); }
+  // Frames released after a later frame had already gone out (their unit
+  // came later than the buffer could wait); the tracking stage counts what
+  // they cost.
+  long late() const { return late_; }
+
+ private:
+  void release_until(double t);
+
+  std::map<std::string, double> latest_;  // per unit: the newest time seen
+  std::multimap<std::pair<double, long>, UnitFrame> held_;  // by (time, arrival)
+  size_t max_pending_;
+  Sink sink_;
+  long arrivals_ = 0, late_ = 0;
+  double released_t_ = -1e300;
+};
+
+}  // namespace magdot::pipeline
