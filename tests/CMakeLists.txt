@@ -36,3 +36,4 @@ set_tests_properties(AccuracyTableScript PROPERTIES LABELS integration
 magdot_test(dds_test SOURCES dds/dds_test.cpp LIBS magdot_dds)
 magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
+magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp LIBS magdot_body_model)

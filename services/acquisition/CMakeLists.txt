@@ -1,7 +1,6 @@
 # Acquisition: the sources of raw unit frames. The simulator is one of them
 # (and the only one without hardware); replay and serial sources join it.
 add_library(magdot_acquisition STATIC
-  sim/kinematics.cpp
   sim/motion.cpp
   sim/scenario.cpp
   sim/simulator.cpp)

@@ -1,9 +1,10 @@
-# Shared by every stage: rig model, recording I/O, errors, geometry, physics (dipole, octupole and cylinder fields), sensor model.
+# Shared by every stage: rig model, recording I/O, errors, geometry, joint and body kinematics, physics (dipole, octupole and cylinder fields), sensor model.
 add_library(magdot_common STATIC
   csv.cpp
   error.cpp
   geometry.cpp
   joint_angles.cpp
+  kinematics.cpp
   physics/cylinder_field.cpp
   physics/dipole_field.cpp
   physics/elliptic.cpp

@@ -6,14 +6,10 @@
 #include <vector>
 #include <yaml-cpp/yaml.h>
 
+#include "common/kinematics.h"
 #include "common/rig.h"
 
 namespace magdot::sim {
-
-struct JointState {
-  double theta_deg = 0.0;
-  double phi_deg = 0.0;
-};
 
 class MotionSegment {
  public:

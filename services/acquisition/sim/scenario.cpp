@@ -117,12 +117,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& name, const R
     s.cylinder_magnets = model == "cylinder";
   }
   // Kinematics: defaults for every joint of the rig, overridden per joint.
-  for (const auto& j : rig.joints) {
-    JointGeometry g;
-    g.dof = j.dof;
-    if (j.limb_axis_in_distal) g.limb_axis = *j.limb_axis_in_distal;
-    s.geometry[j.id] = g;
-  }
+  s.geometry = default_geometry(rig);
   if (const YAML::Node kin = root["kinematics"]) {
     if (!kin.IsMap()) y.fail(kin, "kinematics", "expected a mapping of joint ids");
     for (const auto& kv : kin) {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "acquisition/sim/kinematics.h"
+#include "common/kinematics.h"
 #include "acquisition/sim/motion.h"
 #include "common/rig.h"
 

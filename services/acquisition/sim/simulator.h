@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "acquisition/sim/kinematics.h"
+#include "common/kinematics.h"
 #include "acquisition/sim/scenario.h"
 #include "common/recording.h"
 #include "common/rig.h"

@@ -1,16 +1,22 @@
 #pragma once
-// Joint and body kinematics of the simulator: where each unit is, given the
-// joints' angles (SPEC §2 for the canonical rigs).
+// Joint and body kinematics: where each unit and body segment is, given the
+// joints' angles (SPEC §2 for the canonical rigs). The simulator moves the
+// units with it; the body model poses the skeleton with the same code.
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "acquisition/sim/motion.h"
 #include "common/geometry.h"
 #include "common/rig.h"
 
-namespace magdot::sim {
+namespace magdot {
+
+// A joint's angles: θ, and φ for 2-DoF joints (SPEC §2).
+struct JointState {
+  double theta_deg = 0.0;
+  double phi_deg = 0.0;
+};
 
 // The canonical rigs of SPEC §2. Hinge: axis z through (−h, D/2, 0) in S1,
 // S2 at (0, D, 0) with R12 = Rz(180°) at θ = 0. Ball: centre (0, D/2, −h) in
@@ -55,4 +61,8 @@ struct Body {
 
 Body build_body(const Rig& rig, const std::map<std::string, JointGeometry>& geometry);
 
-}  // namespace magdot::sim
+// Every joint of the rig at the canonical placement of SPEC §2 (D 36 mm,
+// h 25 mm), with its degrees of freedom and limb axis from the rig.
+std::map<std::string, JointGeometry> default_geometry(const Rig& rig);
+
+}  // namespace magdot

@@ -1,8 +1,8 @@
-#include "acquisition/sim/kinematics.h"
+#include "common/kinematics.h"
 
 #include "common/error.h"
 
-namespace magdot::sim {
+namespace magdot {
 
 Pose JointGeometry::relative_pose(const JointState& s) const {
   const Eigen::Vector3d rest_t(0, D_mm, 0);
@@ -41,6 +41,17 @@ Pose read_pose(const YamlContext& y, const YAML::Node& n, const std::string& key
 }
 
 }  // namespace
+
+std::map<std::string, JointGeometry> default_geometry(const Rig& rig) {
+  std::map<std::string, JointGeometry> geometry;
+  for (const auto& j : rig.joints) {
+    JointGeometry g;
+    g.dof = j.dof;
+    if (j.limb_axis_in_distal) g.limb_axis = *j.limb_axis_in_distal;
+    geometry[j.id] = g;
+  }
+  return geometry;
+}
 
 Body build_body(const Rig& rig, const std::map<std::string, JointGeometry>& geometry) {
   Body body;
@@ -128,4 +139,4 @@ std::map<std::string, Pose> Body::unit_poses(const Rig& rig, const Pose& root,
   return units;
 }
 
-}  // namespace magdot::sim
+}  // namespace magdot
