@@ -23,3 +23,5 @@ for method in joint paper; do
 done
 echo "== Cramer-Rao bound"
 "$magdot" crlb --rig "$rig" --scenario "$scenario" --out "$out/crlb.csv"
+echo "== live: the simulated body through the DDS services"
+bash "$root/scripts/live_demo.sh" "$build"

@@ -20,7 +20,8 @@ namespace {
 
 class Publishing : public sim::SimulationSink {
  public:
-  Publishing(dds::Node& node, double speed) : writer_(node, dds::kRawTopic), status_(node, "acquisition"), speed_(speed) {}
+  Publishing(dds::Node& node, double speed)
+      : writer_(node, dds::kRawTopic), status_(node, "acquisition"), speed_(speed) {}
 
   void frame(const UnitFrame& f) override {
     if (dds::stop_requested()) return;

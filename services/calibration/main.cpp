@@ -56,10 +56,11 @@ int service_main(int argc, char** argv) {
     dds::SequenceGaps gaps;
     while (!dds::stop_requested()) {
       const auto m = in.pop(std::chrono::milliseconds(100));
+      c.dropped = gaps.missing();
       status.tick(c);
       if (!m) continue;
       ++c.received;
-      c.dropped += gaps.feed(m->unit().to_string(), m->seq());
+      gaps.feed(m->unit().to_string(), m->seq());
       try {
         UnitFrame f = dds::from_msg(*m, rig, dds::kRawTopic);
         corrector.apply(f);
@@ -71,6 +72,9 @@ int service_main(int argc, char** argv) {
     }
     if (in.lost() > 0) std::fprintf(stderr, "magdot-calibration: the middleware reported %ld samples lost\n", in.lost());
     out.flush(std::chrono::seconds(5));
+    c.dropped = gaps.missing();
+    if (gaps.reordered() > 0)
+      std::fprintf(stderr, "magdot-calibration: %llu frames came after a later frame of their unit\n", gaps.reordered());
     status.final(c);
   });
 }

@@ -2,6 +2,7 @@
 // Between the stage libraries' types and the IDL types of SPEC §6.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/recording.h"
 #include "common/rig.h"

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "common/error.h"
 
@@ -48,6 +49,10 @@ void request_stop() { g_stop = true; }
 Node::Node(const std::string& name, int domain) : name_(name) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name(name);
+  if (const char* t = std::getenv("MAGDOT_UDP_ONLY"); t && *t == '1') {
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
   if (!participant_) fail("--domain", 0, "", "cannot create a DDS participant on domain " + std::to_string(domain));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -95,7 +100,12 @@ fdds::DataReaderQos Node::reader_qos(Durability d) {
   if (d == Durability::kStream) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    stream_limits(q.resource_limits());
+    // The listener takes every sample at once into the node's queue: a
+    // bound here would only make the reader refuse samples, which the
+    // writer then resends out of order.
+    q.resource_limits().max_samples = fdds::LENGTH_UNLIMITED;
+    q.resource_limits().max_instances = fdds::LENGTH_UNLIMITED;
+    q.resource_limits().max_samples_per_instance = fdds::LENGTH_UNLIMITED;
   } else {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;

@@ -7,12 +7,14 @@
 #include <cstdio>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -106,13 +108,16 @@ class Writer {
     writer_->get_publication_matched_status(st);
     return st.current_count;
   }
-  // Waits until `n` readers are matched; false on timeout or stop.
+  // Waits until `n` readers are matched; false on timeout or stop. The
+  // readers learn of this writer a moment after it learns of them, and a
+  // volatile reader drops what comes before: give them that moment.
   bool wait_for_readers(int n, std::chrono::milliseconds timeout) const {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (matched() < n) {
       if (stop_requested() || std::chrono::steady_clock::now() > end) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
     return true;
   }
   // Waits until every matched reader has acknowledged what was written.
@@ -153,8 +158,9 @@ class Reader : private fdds::DataReaderListener {
     return s;
   }
   long received() const { return received_; }
-  // Samples the middleware reported lost or rejected.
-  long lost() const { return lost_ + rejected_; }
+  // Samples the middleware reported lost, and refused.
+  long lost() const { return lost_; }
+  long rejected() const { return rejected_; }
   int matched() const {
     fdds::SubscriptionMatchedStatus st;
     reader_->get_subscription_matched_status(st);
@@ -163,17 +169,19 @@ class Reader : private fdds::DataReaderListener {
 
  private:
   void on_data_available(fdds::DataReader* reader) override {
+    // Each transport has its own receive thread: take and queue under one
+    // lock, so that samples keep the order the reader holds them in.
+    std::lock_guard<std::mutex> lock(mutex_);
     Sample s;
     fdds::SampleInfo info;
+    bool any = false;
     while (reader->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        queue_.push_back(s);
-      }
+      queue_.push_back(s);
       ++received_;
-      ready_.notify_one();
+      any = true;
     }
+    if (any) ready_.notify_one();
   }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& st) override { lost_ = st.total_count; }
   void on_requested_incompatible_qos(fdds::DataReader* r, const fdds::RequestedIncompatibleQosStatus& st) override {

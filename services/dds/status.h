@@ -23,23 +23,37 @@ struct Counters {
   void refuse(const std::string& service, const std::string& reason);
 };
 
-// Frames lost upstream, from the gaps in each unit's sequence numbers (the
-// acquisition numbers every unit's frames from 0; calibration keeps them).
+// Frames lost upstream, from each unit's sequence numbers (the acquisition
+// numbers every unit's frames from 0; calibration keeps them): the numbers
+// between the first and the newest seen that have not come. Frames that
+// come after a later one of their unit are counted apart; once they come
+// they are no longer missing.
 class SequenceGaps {
  public:
-  // The frames missing before this one (0 when none).
-  unsigned long long feed(const std::string& unit, unsigned long long seq) {
-    auto [it, fresh] = next_.try_emplace(unit, seq);
-    const unsigned long long missing = !fresh && seq > it->second ? seq - it->second : 0;
-    it->second = std::max(it->second, seq + 1);
-    total_ += missing;
-    return missing;
+  void feed(const std::string& unit, unsigned long long seq) {
+    auto [it, fresh] = units_.try_emplace(unit, Span{seq, seq, 0});
+    Span& s = it->second;
+    if (!fresh && seq < s.newest) ++reordered_;
+    s.first = std::min(s.first, seq);
+    s.newest = std::max(s.newest, seq);
+    ++s.received;
   }
-  unsigned long long total() const { return total_; }
+  unsigned long long missing() const {
+    unsigned long long n = 0;
+    for (const auto& [unit, s] : units_) {
+      const unsigned long long span = s.newest - s.first + 1;
+      n += span > s.received ? span - s.received : 0;
+    }
+    return n;
+  }
+  unsigned long long reordered() const { return reordered_; }
 
  private:
-  std::map<std::string, unsigned long long> next_;
-  unsigned long long total_ = 0;
+  struct Span {
+    unsigned long long first, newest, received;
+  };
+  std::map<std::string, Span> units_;
+  unsigned long long reordered_ = 0;
 };
 
 class StatusReporter {

@@ -5,8 +5,9 @@
 
 namespace magdot::pipeline {
 
-TimeOrderBuffer::TimeOrderBuffer(const std::vector<std::string>& units, size_t max_pending, Sink sink)
-    : max_pending_(std::max<size_t>(1, max_pending)), sink_(std::move(sink)) {
+TimeOrderBuffer::TimeOrderBuffer(const std::vector<std::string>& units, double window_s, size_t max_pending,
+                                 Sink sink)
+    : window_s_(std::max(0.0, window_s)), max_pending_(std::max<size_t>(1, max_pending)), sink_(std::move(sink)) {
   for (const auto& u : units) latest_[u] = -std::numeric_limits<double>::infinity();
 }
 
@@ -28,9 +29,9 @@ void TimeOrderBuffer::push(UnitFrame f) {
   it->second = std::max(it->second, f.t_s);
   const double t = f.t_s;
   held_.emplace(std::make_pair(t, arrivals_++), std::move(f));
-  // Every unit has reached the watermark: nothing earlier can still come.
+  // Every unit is a window past the watermark: nothing earlier should still come.
   double watermark = std::numeric_limits<double>::infinity();
-  for (const auto& [unit, latest] : latest_) watermark = std::min(watermark, latest);
+  for (const auto& [unit, latest] : latest_) watermark = std::min(watermark, latest - window_s_);
   release_until(watermark);
   while (held_.size() > max_pending_) release_until(held_.begin()->first.first);
 }

@@ -3,8 +3,10 @@
 // frames with its partner's in time order, as a recording gives them; over
 // DDS each unit's frames keep their order, but the units' streams may come
 // interleaved differently (a reader takes what it holds instance by
-// instance). A frame is released once every unit has shown a frame at or
-// after its time, or when the buffer is full or flushed (a unit gone quiet).
+// instance), and under load even one unit's frames may come a little out of
+// order. A frame is released once every unit has shown a frame at least
+// `window_s` after it, or when the buffer is full or flushed (a unit gone
+// quiet). The window is the latency paid for order.
 #include <functional>
 #include <map>
 #include <string>
@@ -18,9 +20,10 @@ namespace magdot::pipeline {
 class TimeOrderBuffer {
  public:
   using Sink = std::function<void(const UnitFrame&)>;
-  // `units`: the units whose streams are merged; `max_pending`: frames held
-  // at most before the earliest is released regardless.
-  TimeOrderBuffer(const std::vector<std::string>& units, size_t max_pending, Sink sink);
+  // `units`: the units whose streams are merged; `window_s`: how far, in
+  // frame time, a frame may come behind later ones; `max_pending`: frames
+  // held at most before the earliest is released regardless.
+  TimeOrderBuffer(const std::vector<std::string>& units, double window_s, size_t max_pending, Sink sink);
   void push(UnitFrame f);
   // Releases everything held, in time order.
   void flush();
@@ -35,6 +38,7 @@ class TimeOrderBuffer {
 
   std::map<std::string, double> latest_;  // per unit: the newest time seen
   std::multimap<std::pair<double, long>, UnitFrame> held_;  // by (time, arrival)
+  double window_s_;
   size_t max_pending_;
   Sink sink_;
   long arrivals_ = 0, late_ = 0;

@@ -26,7 +26,12 @@ int service_main(int argc, char** argv) {
   dds::ServiceOptions so;
   pipeline::TrackerOptions to;
   std::string rig_path;
+  double reorder_window_s = 0.25;
   app.add_option("--rig", rig_path, "Rig YAML file")->required()->check(CLI::ExistingFile);
+  app.add_option("--reorder-window", reorder_window_s,
+                 "Seconds of frame time a unit's frame may arrive behind later frames and still be paired in order; "
+                 "the latency paid for order (default 0.25; more when replaying faster than real time)")
+      ->check(CLI::NonNegativeNumber);
   pipeline::add_tracker_options(&app, to, true);
   dds::add_service_options(app, so);
   return dds::run_service(app, argc, argv, [&] {
@@ -74,22 +79,29 @@ int service_main(int argc, char** argv) {
     std::vector<std::string> units;
     for (const auto& j : rig.joints) units.push_back(j.proximal), units.push_back(j.distal);
     constexpr size_t kMaxHeld = 4096;
-    pipeline::TimeOrderBuffer order(units, kMaxHeld, [&](const UnitFrame& f) { stage.feed(f); });
+    pipeline::TimeOrderBuffer order(units, reorder_window_s, kMaxHeld, [&](const UnitFrame& f) { stage.feed(f); });
     auto last_frame = std::chrono::steady_clock::now();
+    bool idle = true;
     auto sync = [&] {
       const auto& k = stage.counts();
-      c.dropped = static_cast<unsigned long long>(k.unpaired + k.unsolved) + gaps.total();
+      c.dropped = static_cast<unsigned long long>(k.unpaired + k.unsolved) + gaps.missing();
     };
     while (!dds::stop_requested()) {
       const auto m = in.pop(std::chrono::milliseconds(100));
       sync();
       status.tick(c);
       if (!m) {
-        // Half a second without frames: a unit went quiet; do not hold the others.
-        if (order.pending() && std::chrono::steady_clock::now() - last_frame > std::chrono::milliseconds(500)) order.flush();
+        // Half a second without frames: the stream paused or a unit went
+        // quiet. Solve what waits, so its estimates go out now.
+        if (!idle && std::chrono::steady_clock::now() - last_frame > std::chrono::milliseconds(500)) {
+          order.flush();
+          stage.finish();
+          idle = true;
+        }
         continue;
       }
       last_frame = std::chrono::steady_clock::now();
+      idle = false;
       ++c.received;
       gaps.feed(m->unit().to_string(), m->seq());
       try {
@@ -103,7 +115,7 @@ int service_main(int argc, char** argv) {
     sync();
     angles_out.flush(std::chrono::seconds(5));
     std::fprintf(stderr, "magdot-tracking: %s, %llu missing upstream, %ld out of time order\n",
-                 pipeline::format_counts(stage.counts()).c_str(), gaps.total(), order.late());
+                 pipeline::format_counts(stage.counts()).c_str(), gaps.missing(), order.late());
     if (in.lost() > 0) std::fprintf(stderr, "magdot-tracking: the middleware reported %ld samples lost\n", in.lost());
     status.final(c);
   });

@@ -6,6 +6,9 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
 #include <algorithm>
 #include <sstream>
 
@@ -68,7 +71,8 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
   // Each stage waits for its reader downstream before taking input, so no
   // sample is published before someone listens.
   Process echo("magdot", {"echo", "magdot/joint_angles", "--domain", d, "--idle", "2", "--timeout", "120", "--out", live});
-  Process tracking("magdot-tracking", {"--rig", e.rig, "--domain", d, "--wait-subscribers", "1"});
+  // Replayed as fast as possible, frames may come further out of order.
+  Process tracking("magdot-tracking", {"--rig", e.rig, "--domain", d, "--wait-subscribers", "1", "--reorder-window", "5"});
   Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--domain", d, "--wait-subscribers", "1"});
   Process acquisition("magdot-acquisition",
                       {"--rig", e.rig, "--input", e.session, "--speed", "0", "--domain", d, "--wait-subscribers", "1"});
@@ -117,6 +121,39 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
     return q;
   };
   EXPECT_EQ(quality_column(la), quality_column(lb));
+}
+
+// The README's live demo (scripts/live_demo.sh): the ten-joint body through
+// all four services, as fast as they take it.
+TEST(Services, LiveDemoCarriesTheBodyToTheSkeleton) {
+  const std::string out = scratch_dir("live_demo");
+  ::setenv("MAGDOT_SPEED", "0", 1);
+  ::setenv("MAGDOT_OUT", out.c_str(), 1);
+  ::setenv("MAGDOT_DOMAIN", domain().c_str(), 1);
+  const std::string build = std::filesystem::path(MAGDOT_BIN).parent_path().parent_path().string();
+  const RunResult r = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build}).finish();
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::string dir = out + "/live_body_demo";
+  const long frames = count_in(read_file(dir + "/acquisition.log"), "acquisition", "published");
+  EXPECT_EQ(frames, 20 * 1001);  // twenty units, 20 s at 50 Hz
+  EXPECT_EQ(count_in(read_file(dir + "/calibration.log"), "calibration", "published"), frames);
+  const std::string trk = read_file(dir + "/tracking.log"), body = read_file(dir + "/body_model.log");
+  EXPECT_EQ(count_in(trk, "tracking", "received"), frames) << trk;
+  EXPECT_EQ(count_in(trk, "tracking", "dropped"), 0) << trk;
+  const long angles = count_in(trk, "tracking", "published");
+  EXPECT_EQ(angles, 10 * 1001) << trk;
+  EXPECT_EQ(count_in(body, "body_model", "received"), angles) << body;
+  EXPECT_EQ(count_in(body, "body_model", "errors"), 0) << body;
+  EXPECT_EQ(static_cast<long>(read_angles(dir + "/live_angles.csv").size()), angles);
+  // Every skeleton holds the twelve segments of config/rigs/body.yaml.
+  std::map<std::string, int> rows_per_stamp;
+  std::stringstream ss(read_file(dir + "/skeleton.csv"));
+  std::string line;
+  std::getline(ss, line);
+  while (std::getline(ss, line)) ++rows_per_stamp[line.substr(0, line.find(','))];
+  EXPECT_GT(rows_per_stamp.size(), 100u);
+  for (const auto& [stamp, rows] : rows_per_stamp) EXPECT_EQ(rows % 12, 0) << stamp;
+  EXPECT_NE(r.out.find("live accuracy"), std::string::npos);
 }
 
 TEST(Services, BadInputIsRefusedInOneLine) {

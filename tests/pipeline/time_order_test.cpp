@@ -15,7 +15,7 @@ UnitFrame frame(const std::string& unit, double t) {
 
 TEST(TimeOrderBuffer, BlocksOfEachUnitComeOutInTimeOrder) {
   std::vector<std::pair<std::string, double>> out;
-  TimeOrderBuffer b({"p", "d"}, 1000, [&](const UnitFrame& f) { out.emplace_back(f.unit, f.t_s); });
+  TimeOrderBuffer b({"p", "d"}, 0.0, 1000, [&](const UnitFrame& f) { out.emplace_back(f.unit, f.t_s); });
   // Ten frames of p, then ten of d offset by 1 ms, as a reader may take them.
   for (int i = 0; i < 10; ++i) b.push(frame("p", i * 0.1));
   EXPECT_TRUE(out.empty());  // d has not shown up: nothing can go yet
@@ -33,7 +33,7 @@ TEST(TimeOrderBuffer, BlocksOfEachUnitComeOutInTimeOrder) {
 
 TEST(TimeOrderBuffer, AQuietUnitDoesNotHoldTheOthersForever) {
   long n = 0;
-  TimeOrderBuffer b({"p", "d"}, 5, [&](const UnitFrame&) { ++n; });
+  TimeOrderBuffer b({"p", "d"}, 0.0, 5, [&](const UnitFrame&) { ++n; });
   for (int i = 0; i < 8; ++i) b.push(frame("p", i));
   EXPECT_EQ(n, 3);  // held at most five
   EXPECT_EQ(b.pending(), 5u);
@@ -45,10 +45,20 @@ TEST(TimeOrderBuffer, AQuietUnitDoesNotHoldTheOthersForever) {
 
 TEST(TimeOrderBuffer, OtherUnitsPassStraightThrough) {
   long n = 0;
-  TimeOrderBuffer b({"p", "d"}, 100, [&](const UnitFrame&) { ++n; });
+  TimeOrderBuffer b({"p", "d"}, 0.0, 100, [&](const UnitFrame&) { ++n; });
   b.push(frame("p", 1));
   b.push(frame("x", 2));
   EXPECT_EQ(n, 1);
+}
+
+TEST(TimeOrderBuffer, TheWindowWaitsForFramesThatComeBehind) {
+  std::vector<double> out;
+  TimeOrderBuffer b({"p"}, 0.3, 1000, [&](const UnitFrame& f) { out.push_back(f.t_s); });
+  for (double t : {0.0, 0.1, 0.3, 0.2, 0.4, 0.6, 0.5}) b.push(frame("p", t));
+  EXPECT_EQ(out, (std::vector<double>{0.0, 0.1, 0.2, 0.3}));
+  b.flush();
+  EXPECT_EQ(out, (std::vector<double>{0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6}));
+  EXPECT_EQ(b.late(), 0);
 }
 
 }  // namespace

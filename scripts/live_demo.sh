@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The live demo on a built tree: simulate a body, calibrate it, then run the
+# DDS services on this host as in deployment, acquisition -> calibration ->
+# tracking -> body model, record what they publish with `magdot echo`, and
+# print the live accuracy against the simulator's truth.
+#
+#   scripts/live_demo.sh [BUILD]     (default build/)
+# Environment:
+#   MAGDOT_RIG, MAGDOT_SCENARIO   rig and scenario (default: the body demo)
+#   MAGDOT_OUT                    output directory (default BUILD/demo)
+#   MAGDOT_SPEED                  1 real time (default), 0 as fast as the services take
+#   MAGDOT_DOMAIN                 DDS domain (default: one picked from the process id)
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-$root/build}
+bin="$build/bin"
+magdot="$bin/magdot"
+rig=${MAGDOT_RIG:-$root/config/rigs/body.yaml}
+scenario=${MAGDOT_SCENARIO:-$root/config/scenarios/body_demo.yaml}
+out=${MAGDOT_OUT:-$build/demo}/live_$(basename "$scenario" .yaml)
+speed=${MAGDOT_SPEED:-1}
+# Faster than real time, frames come further out of order in frame time.
+if [ "$speed" = 1 ]; then window=0.25; else window=5; fi
+export MAGDOT_DOMAIN=${MAGDOT_DOMAIN:-$((1 + $$ % 200))}
+mkdir -p "$out"
+
+echo "== simulate and calibrate $(basename "$scenario")"
+"$magdot" simulate --rig "$rig" --scenario "$scenario" --out "$out"
+"$magdot" calibrate thermal --rig "$rig" --input "$out/thermal.csv" --out "$out/cal.yaml"
+"$magdot" calibrate iron --rig "$rig" --input "$out/iron.csv" --cal "$out/cal.yaml" --out "$out/cal.yaml"
+"$magdot" calibrate bias --rig "$rig" --input "$out/bias.csv" --cal "$out/cal.yaml" --out "$out/cal.yaml"
+
+echo "== services on DDS domain $MAGDOT_DOMAIN (speed $speed)"
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done; }
+trap cleanup EXIT
+# Every stage waits for its readers downstream before it takes input, so
+# nothing is published before someone listens.
+"$magdot" echo magdot/joint_angles --idle 3 --out "$out/live_angles.csv" 2>"$out/echo_angles.log" &
+echo_angles=$!
+"$magdot" echo magdot/skeleton --idle 3 --out "$out/skeleton.csv" 2>"$out/echo_skeleton.log" &
+echo_skeleton=$!
+"$bin/magdot-body-model" --rig "$rig" --wait-subscribers 1 2>"$out/body_model.log" &
+pids+=($!)
+"$bin/magdot-tracking" --rig "$rig" --reorder-window "$window" --wait-subscribers 2 2>"$out/tracking.log" &
+pids+=($!)
+"$bin/magdot-calibration" --rig "$rig" --cal "$out/cal.yaml" --wait-subscribers 1 2>"$out/calibration.log" &
+pids+=($!)
+"$bin/magdot-acquisition" --rig "$rig" --input "$out/session.csv" --speed "$speed" --wait-subscribers 1 \
+  2>"$out/acquisition.log"
+wait "$echo_angles" "$echo_skeleton"
+cleanup
+for p in "${pids[@]}"; do wait "$p" || true; done
+trap - EXIT
+for s in acquisition calibration tracking body_model; do tail -n 1 "$out/$s.log"; done
+grep -h "samples from" "$out/echo_angles.log" "$out/echo_skeleton.log"
+
+echo "== live accuracy ($out/live_angles.csv against the truth)"
+"$magdot" eval --truth "$out/truth.csv" --angles "$out/live_angles.csv"
+echo "== Cramer-Rao bound of this placement"
+"$magdot" crlb --rig "$rig" --scenario "$scenario"
+echo "== last skeleton ($out/skeleton.csv)"
+last=$(tail -n 1 "$out/skeleton.csv" | cut -d, -f1)
+grep "^$last," "$out/skeleton.csv"
