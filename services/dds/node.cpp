@@ -49,9 +49,13 @@ void request_stop() { g_stop = true; }
 Node::Node(const std::string& name, int domain) : name_(name) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name(name);
-  if (const char* t = std::getenv("MAGDOT_UDP_ONLY"); t && *t == '1') {
+  // MAGDOT_TRANSPORT=udp leaves out shared memory: containers that share a
+  // kernel but not /dev/shm would otherwise try it and lose the samples.
+  if (const char* t = std::getenv("MAGDOT_TRANSPORT"); t && std::string(t) == "udp") {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  } else if (t && *t && std::string(t) != "default") {
+    fail("MAGDOT_TRANSPORT", 0, "", std::string("expected udp or default, not '") + t + "'");
   }
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
   if (!participant_) fail("--domain", 0, "", "cannot create a DDS participant on domain " + std::to_string(domain));
