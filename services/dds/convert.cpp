@@ -123,4 +123,28 @@ msg::MagnetPose magnet_pose_msg(const std::string& observer, const std::string& 
   return m;
 }
 
+std::vector<msg::MagnetPose> magnet_pose_msgs(const Rig& rig, const Joint& j, double t_s,
+                                              const tracking::JointEstimate& e) {
+  std::vector<msg::MagnetPose> out;
+  const Pose views[2] = {e.s2_in_s1, e.s2_in_s1.inverse()};  // partner's frame in the observer's
+  const std::optional<tracking::MagnetEstimate>* seen[2] = {&e.seen_by_proximal, &e.seen_by_distal};
+  const std::string observer[2] = {j.proximal, j.distal}, target[2] = {j.distal, j.proximal};
+  for (int k = 0; k < 2; ++k) {
+    if (*seen[k]) {
+      out.push_back(magnet_pose_msg(observer[k], target[k], t_s, **seen[k]));
+      continue;
+    }
+    const Magnet& m = rig.find_unit(target[k])->magnet;
+    tracking::MagnetEstimate est;
+    est.position_mm = views[k].R * m.position_mm + views[k].t;
+    est.moment_dir = views[k].R * m.moment_dir;
+    est.moment_Am2 = m.moment_Am2;
+    est.background_uT.setConstant(std::numeric_limits<double>::quiet_NaN());
+    est.position_cov_mm2.setConstant(std::numeric_limits<double>::quiet_NaN());
+    est.residual_uT = std::numeric_limits<double>::quiet_NaN();
+    out.push_back(magnet_pose_msg(observer[k], target[k], t_s, est));
+  }
+  return out;
+}
+
 }  // namespace magdot::dds

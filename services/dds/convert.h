@@ -27,5 +27,11 @@ UnitFrame from_msg(const msg::UnitFrame& m, const Rig& rig, const std::string& t
 msg::JointAngles joint_angles_msg(const Joint& j, double t_s, const tracking::JointEstimate& e);
 msg::MagnetPose magnet_pose_msg(const std::string& observer, const std::string& target, double t_s,
                                 const tracking::MagnetEstimate& e);
+// What each unit of a joint sees of its partner's magnet: the localiser's
+// estimates where the tracker made them, else the partner's magnet placed by
+// the joint solve's relative pose (no background or residual of its own:
+// those fields are NaN, iterations 0). Proximal's view first.
+std::vector<msg::MagnetPose> magnet_pose_msgs(const Rig& rig, const Joint& j, double t_s,
+                                              const tracking::JointEstimate& e);
 
 }  // namespace magdot::dds

@@ -18,7 +18,9 @@ StatusReporter::StatusReporter(Node& node, const std::string& service)
     : service_(service),
       writer_(node, kStatusTopic, Durability::kLatched),
       start_(std::chrono::steady_clock::now()),
-      last_(start_) {}
+      last_(start_) {
+  publish(Counters{});  // alive from the start, before any input
+}
 
 void StatusReporter::tick(const Counters& c) {
   if (std::chrono::steady_clock::now() - last_ >= std::chrono::seconds(1)) publish(c);

@@ -66,14 +66,7 @@ int service_main(int argc, char** argv) {
                                   [&](const Joint& j, double t, const tracking::JointEstimate& e) {
                                     msg::JointAngles m = dds::joint_angles_msg(j, t, e);
                                     if (angles_out.write(m)) ++c.published;
-                                    const std::pair<const std::optional<tracking::MagnetEstimate>*, bool> seen[] = {
-                                        {&e.seen_by_proximal, true}, {&e.seen_by_distal, false}};
-                                    for (const auto& [pose, prox] : seen) {
-                                      if (!*pose) continue;
-                                      msg::MagnetPose p = dds::magnet_pose_msg(prox ? j.proximal : j.distal,
-                                                                              prox ? j.distal : j.proximal, t, **pose);
-                                      poses_out.write(p);
-                                    }
+                                    for (auto& p : dds::magnet_pose_msgs(rig, j, t, e)) poses_out.write(p);
                                   });
     // Frames go to the stage in time order across units, as replay reads them.
     std::vector<std::string> units;

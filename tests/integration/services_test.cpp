@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <sstream>
 
+#include <Eigen/Core>
+
 #include "common/results_csv.h"
 #include "support/test_support.h"
 
@@ -70,7 +72,11 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
   const std::string d = domain();
   // Each stage waits for its reader downstream before taking input, so no
   // sample is published before someone listens.
+  const std::string poses = e.dir + "/live_poses.csv", status = e.dir + "/status.csv";
+  Process pose_echo("magdot", {"echo", "magdot/magnet_pose", "--domain", d, "--idle", "2", "--timeout", "120", "--out", poses});
+  Process status_echo("magdot", {"echo", "magdot/status", "--domain", d, "--timeout", "120", "--out", status});
   Process echo("magdot", {"echo", "magdot/joint_angles", "--domain", d, "--idle", "2", "--timeout", "120", "--out", live});
+  ::sleep(1);  // the pose and status recorders are not waited for: let them match first
   // Replayed as fast as possible, frames may come further out of order.
   Process tracking("magdot-tracking", {"--rig", e.rig, "--domain", d, "--wait-subscribers", "1", "--reorder-window", "5"});
   Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--domain", d, "--wait-subscribers", "1"});
@@ -81,6 +87,8 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
   const RunResult ech = echo.finish();
   ASSERT_EQ(ech.exit_code, 0) << ech.err;
   const RunResult trk = tracking.finish(true), cal = calibration.finish(true);
+  ASSERT_EQ(pose_echo.finish().exit_code, 0);
+  status_echo.finish(true);
   ASSERT_EQ(trk.exit_code, 0) << trk.err;
   ASSERT_EQ(cal.exit_code, 0) << cal.err;
 
@@ -121,6 +129,68 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
     return q;
   };
   EXPECT_EQ(quality_column(la), quality_column(lb));
+
+  // Each unit's view of its partner's magnet, against the simulator's truth.
+  const auto seen = read_poses(poses), truth = read_poses(e.dir + "/poses_truth.csv");
+  EXPECT_EQ(seen.size(), 2 * b.size());
+  std::map<std::pair<std::string, long>, Eigen::Vector3d> truth_at;
+  for (const auto& p : truth) truth_at[{p.observer, std::lround(p.t_s * 1e6)}] = p.position_mm;
+  std::vector<double> err;
+  for (const auto& p : seen) {
+    const auto it = truth_at.find({p.observer, std::lround(p.t_s * 1e6)});
+    if (it != truth_at.end()) err.push_back((p.position_mm - it->second).norm());
+  }
+  ASSERT_GT(err.size(), seen.size() / 3);  // the distal unit's views fall between its own frame times
+  std::nth_element(err.begin(), err.begin() + err.size() / 2, err.end());
+  EXPECT_LT(err[err.size() / 2], 3.0) << "median position error, mm";
+
+  // Every service reported on magdot/status.
+  const std::string st = read_file(status);
+  for (const char* service : {"acquisition,", "calibration,", "tracking,"})
+    EXPECT_NE(st.find(std::string("\n") + service), std::string::npos) << service << "\n" << st;
+}
+
+// The acquisition's live source: the simulator run by the service gives the
+// frames `magdot simulate` writes, to the topic's float precision.
+TEST(Services, LiveSimulationPublishesTheSimulatedSession) {
+  const Elbow& e = elbow();
+  const std::string d = domain(), raw = e.dir + "/live_raw.csv";
+  Process echo("magdot", {"echo", "magdot/raw", "--domain", d, "--idle", "2", "--timeout", "120", "--out", raw});
+  const RunResult acq = Process("magdot-acquisition", {"--rig", e.rig, "--scenario", e.dir + "/s.yaml", "--speed", "0",
+                                                       "--domain", d, "--wait-subscribers", "1"})
+                            .finish();
+  ASSERT_EQ(acq.exit_code, 0) << acq.err;
+  ASSERT_EQ(echo.finish().exit_code, 0);
+  auto rows = [](const std::string& path) {
+    std::vector<std::vector<std::string>> r;
+    std::stringstream ss(read_file(path));
+    std::string line;
+    std::getline(ss, line);
+    while (std::getline(ss, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      r.push_back(f);
+    }
+    return r;
+  };
+  auto a = rows(raw), b = rows(e.session);
+  ASSERT_EQ(a.size(), b.size());
+  // The topic carries each unit's frames in order; compare unit by unit.
+  auto by_unit = [](std::vector<std::vector<std::string>> r) {
+    std::stable_sort(r.begin(), r.end(), [](const auto& x, const auto& y) { return x[1] < y[1]; });
+    return r;
+  };
+  a = by_unit(a);
+  b = by_unit(b);
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i][1], b[i][1]);
+    ASSERT_EQ(a[i][2], b[i][2]);
+    ASSERT_NEAR(std::stod(a[i][0]), std::stod(b[i][0]), 1e-9);
+    for (int c = 3; c < 6; ++c) worst = std::max(worst, std::abs(std::stod(a[i][c]) - std::stod(b[i][c])));
+  }
+  EXPECT_LT(worst, 1e-3);  // µT: float against the CSV's digits
 }
 
 // The README's live demo (scripts/live_demo.sh): the ten-joint body through
