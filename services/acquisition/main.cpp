@@ -74,9 +74,7 @@ int service_main(int argc, char** argv) {
     if (!input.empty()) reader.emplace(input, &rig);
     dds::Node node("magdot-acquisition", dds::domain_from_env(so.domain));
     Publishing out(node, speed);
-    if (so.wait_subscribers > 0 &&
-        !out.writer().wait_for_readers(so.wait_subscribers, std::chrono::milliseconds(long(so.wait_timeout_s * 1000))))
-      fail("", 0, "--wait-subscribers", "fewer than " + std::to_string(so.wait_subscribers) + " readers of magdot/raw");
+    dds::wait_for_subscribers(out.writer(), so, dds::kRawTopic);
     if (reader) {
       UnitFrame f;
       while (!dds::stop_requested() && reader->next(f)) out.frame(f);

@@ -43,9 +43,7 @@ int service_main(int argc, char** argv) {
     dds::Node node("magdot-body-model", dds::domain_from_env(so.domain));
     dds::StatusReporter status(node, "body_model");
     dds::Writer<msg::SkeletonPubSubType> out(node, dds::kSkeletonTopic);
-    if (so.wait_subscribers > 0 &&
-        !out.wait_for_readers(so.wait_subscribers, std::chrono::milliseconds(long(so.wait_timeout_s * 1000))))
-      fail("", 0, "--wait-subscribers", "fewer than " + std::to_string(so.wait_subscribers) + " readers of magdot/skeleton");
+    dds::wait_for_subscribers(out, so, dds::kSkeletonTopic);
     dds::Reader<msg::JointAnglesPubSubType> in(node, dds::kJointAnglesTopic);
 
     dds::Counters c;

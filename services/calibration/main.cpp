@@ -48,9 +48,7 @@ int service_main(int argc, char** argv) {
     doc_writer.write(doc);
 
     dds::Writer<msg::UnitFramePubSubType> out(node, dds::kCalibratedTopic);
-    if (so.wait_subscribers > 0 &&
-        !out.wait_for_readers(so.wait_subscribers, std::chrono::milliseconds(long(so.wait_timeout_s * 1000))))
-      fail("", 0, "--wait-subscribers", "fewer than " + std::to_string(so.wait_subscribers) + " readers of magdot/calibrated");
+    dds::wait_for_subscribers(out, so, dds::kCalibratedTopic);
     dds::Reader<msg::UnitFramePubSubType> in(node, dds::kRawTopic);
     dds::Counters c;
     dds::SequenceGaps gaps;

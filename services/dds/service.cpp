@@ -18,6 +18,13 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
       ->check(CLI::PositiveNumber);
 }
 
+void throw_wait_failed(const ServiceOptions& o, const std::string& topic) {
+  char seconds[32];
+  std::snprintf(seconds, sizeof seconds, "%g", o.wait_timeout_s);
+  fail("", 0, "--wait-subscribers",
+       "fewer than " + std::to_string(o.wait_subscribers) + " readers of " + topic + " after " + seconds + " s");
+}
+
 int run_service(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
   try {
     app.parse(argc, argv);

@@ -2,6 +2,7 @@
 // What every service main shares: the common options, error handling with
 // one-line reasons and exit codes like the magdot tool's, and the signals.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -15,6 +16,17 @@ struct ServiceOptions {
 
 // Adds --domain, --wait-subscribers and --wait-timeout to `app`.
 void add_service_options(CLI::App& app, ServiceOptions& o);
+
+[[noreturn]] void throw_wait_failed(const ServiceOptions& o, const std::string& topic);
+
+// Waits for --wait-subscribers readers of `topic` on `writer`; throws Error
+// naming the option when they do not come within --wait-timeout.
+template <typename W>
+void wait_for_subscribers(const W& writer, const ServiceOptions& o, const std::string& topic) {
+  if (o.wait_subscribers <= 0) return;
+  if (!writer.wait_for_readers(o.wait_subscribers, std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000))))
+    throw_wait_failed(o, topic);
+}
 
 // Parses, installs the signal handlers and runs `body`; returns the exit
 // code: 0, 1 for bad input (magdot::Error, one line on stderr), CLI11's

@@ -40,10 +40,7 @@ int service_main(int argc, char** argv) {
     dds::StatusReporter status(node, "tracking");
     dds::Writer<msg::JointAnglesPubSubType> angles_out(node, dds::kJointAnglesTopic);
     dds::Writer<msg::MagnetPosePubSubType> poses_out(node, dds::kMagnetPoseTopic);
-    if (so.wait_subscribers > 0 &&
-        !angles_out.wait_for_readers(so.wait_subscribers, std::chrono::milliseconds(long(so.wait_timeout_s * 1000))))
-      fail("", 0, "--wait-subscribers",
-           "fewer than " + std::to_string(so.wait_subscribers) + " readers of magdot/joint_angles");
+    dds::wait_for_subscribers(angles_out, so, dds::kJointAnglesTopic);
     dds::Reader<msg::CalibrationDocPubSubType> cal_in(node, dds::kCalibrationTopic, dds::Durability::kLatched);
     dds::Reader<msg::UnitFramePubSubType> in(node, dds::kCalibratedTopic);
 
