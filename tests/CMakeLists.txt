@@ -1,7 +1,9 @@
-# magdot_test(NAME SOURCES... LIBS libs...): one GoogleTest binary, registered
-# test by test with CTest.
+# magdot_test(NAME SOURCES... LIBS libs... [LABELS l...] [DDS]): one GoogleTest
+# binary, registered test by test with CTest. DDS: the tests put Fast DDS
+# participants on this host; they hold the `dds` lock, so no two run at once
+# and their domains can never meet.
 function(magdot_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "DDS" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/support/test_support.cpp)
   target_link_libraries(${name} PRIVATE ${T_LIBS} magdot_common GTest::gtest GTest::gmock GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -9,7 +11,11 @@ function(magdot_test name)
     MAGDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MAGDOT_BIN="${CMAKE_BINARY_DIR}/bin/magdot")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS "${T_LABELS}")
+  set(lock "")
+  if(T_DDS)
+    set(lock RESOURCE_LOCK dds)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ${lock} LABELS "${T_LABELS}")
 endfunction()
 
 magdot_test(common_test
@@ -33,8 +39,8 @@ add_test(NAME AccuracyTableScript
           bash ${PROJECT_SOURCE_DIR}/scripts/accuracy.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(AccuracyTableScript PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "\\| knee_gait \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| 1\\.[01][0-9] \\|")
-magdot_test(dds_test SOURCES dds/dds_test.cpp LIBS magdot_dds)
-magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration)
+magdot_test(dds_test SOURCES dds/dds_test.cpp LIBS magdot_dds DDS)
+magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration DDS)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp LIBS magdot_body_model)
 magdot_test(deploy_test SOURCES integration/deploy_test.cpp LIBS magdot_common LABELS integration)
