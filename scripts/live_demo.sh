@@ -36,10 +36,13 @@ cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done;
 trap cleanup EXIT
 # Every stage waits for its readers downstream before it takes input, so
 # nothing is published before someone listens.
-"$magdot" echo magdot/joint_angles --idle 3 --out "$out/live_angles.csv" 2>"$out/echo_angles.log" &
+# The recorders stop 3 s after the last sample, or after 10 minutes in all.
+"$magdot" echo magdot/joint_angles --idle 3 --timeout 600 --out "$out/live_angles.csv" 2>"$out/echo_angles.log" &
 echo_angles=$!
-"$magdot" echo magdot/skeleton --idle 3 --out "$out/skeleton.csv" 2>"$out/echo_skeleton.log" &
+pids+=($echo_angles)
+"$magdot" echo magdot/skeleton --idle 3 --timeout 600 --out "$out/skeleton.csv" 2>"$out/echo_skeleton.log" &
 echo_skeleton=$!
+pids+=($echo_skeleton)
 "$bin/magdot-body-model" --rig "$rig" --wait-subscribers 1 2>"$out/body_model.log" &
 pids+=($!)
 "$bin/magdot-tracking" --rig "$rig" --reorder-window "$window" --wait-subscribers 2 2>"$out/tracking.log" &
@@ -48,7 +51,7 @@ pids+=($!)
 pids+=($!)
 "$bin/magdot-acquisition" --rig "$rig" --input "$out/session.csv" --speed "$speed" --wait-subscribers 1 \
   2>"$out/acquisition.log"
-wait "$echo_angles" "$echo_skeleton"
+wait "$echo_angles" "$echo_skeleton" || true
 cleanup
 for p in "${pids[@]}"; do wait "$p" || true; done
 trap - EXIT

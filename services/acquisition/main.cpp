@@ -1,6 +1,7 @@
 // magdot-acquisition: publishes raw unit frames on magdot/raw, from a
 // recording (SPEC §4) or from the simulator running a scenario, paced at the
 // recording's own rate times --speed (0: as fast as the readers take them).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <thread>
@@ -18,18 +19,26 @@
 namespace magdot {
 namespace {
 
+// Thrown from the simulator's sink to end a live simulation on a signal.
+struct Stopped {};
+
 class Publishing : public sim::SimulationSink {
  public:
   Publishing(dds::Node& node, double speed)
       : writer_(node, dds::kRawTopic), status_(node, "acquisition"), speed_(speed) {}
 
   void frame(const UnitFrame& f) override {
-    if (dds::stop_requested()) return;
+    if (dds::stop_requested()) throw Stopped{};
     ++c_.received;
     if (speed_ > 0) {
       if (!t0_) t0_ = f.t_s, start_ = std::chrono::steady_clock::now();
-      std::this_thread::sleep_until(start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                 std::chrono::duration<double>((f.t_s - *t0_) / speed_)));
+      const auto due = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>((f.t_s - *t0_) / speed_));
+      // In slices, so that a gap in the recording does not hold off a signal.
+      while (std::chrono::steady_clock::now() < due) {
+        if (dds::stop_requested()) throw Stopped{};
+        std::this_thread::sleep_until(std::min(due, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)));
+      }
     }
     msg::UnitFrame m = dds::raw_frame_msg(f, seq_[f.unit]++, model_);
     if (writer_.write(m)) ++c_.published;
@@ -68,6 +77,7 @@ int service_main(int argc, char** argv) {
   return dds::run_service(app, argc, argv, [&] {
     if (input.empty() && scenario.empty()) fail("", 0, "--input", "give a recording (--input) or a scenario (--scenario)");
     const Rig rig = load_rig(rig_path);
+    dds::check_rig_fits(rig);
     std::optional<sim::Scenario> sc;
     if (!scenario.empty()) sc = sim::load_scenario(scenario, rig);
     std::optional<RawRecordingReader> reader;
@@ -75,12 +85,16 @@ int service_main(int argc, char** argv) {
     dds::Node node("magdot-acquisition", dds::domain_from_env(so.domain));
     Publishing out(node, speed);
     dds::wait_for_subscribers(out.writer(), so, dds::kRawTopic);
-    if (reader) {
-      UnitFrame f;
-      while (!dds::stop_requested() && reader->next(f)) out.frame(f);
-    } else {
-      sim::Simulator simulator(rig, *sc);
-      simulator.run_session(out);
+    try {
+      if (reader) {
+        UnitFrame f;
+        while (reader->next(f)) out.frame(f);
+      } else {
+        sim::Simulator simulator(rig, *sc);
+        simulator.run_session(out);
+      }
+    } catch (const Stopped&) {
+      // a signal: report what went out
     }
     out.finish();
   });

@@ -36,6 +36,7 @@ int service_main(int argc, char** argv) {
   dds::add_service_options(app, so);
   return dds::run_service(app, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);
+    dds::check_rig_fits(rig);
     body_model::Skeleton skeleton(rig);
     if (body_id.empty()) body_id = std::filesystem::path(rig.source).stem().string();
     if (body_id.size() > 32) fail("", 0, "--body", "longer than 32 characters");
@@ -95,7 +96,10 @@ int service_main(int argc, char** argv) {
           r.sigma_theta_deg = m->sigma_theta_deg();
           r.sigma_phi_deg = m->sigma_phi_deg();
           r.quality = m->quality();
-          skeleton.update(m->joint().to_string(), r);
+          if (!skeleton.update(m->joint().to_string(), r)) {
+            ++c.dropped;  // older than what the joint holds
+            continue;
+          }
           if (!in_round) in_round = true, round_start = std::chrono::steady_clock::now();
         } catch (const Error& e) {
           c.refuse("magdot-body-model", e.what());
@@ -106,6 +110,7 @@ int service_main(int argc, char** argv) {
       const bool waited = std::chrono::steady_clock::now() - round_start > std::chrono::duration<double>(max_wait_s);
       if (complete || waited) publish();
     }
+    c.dropped += in.pending() + in.overflowed();  // what a stop left in the queue; what overflowed it
     out.flush(std::chrono::seconds(5));
     status.final(c);
   });

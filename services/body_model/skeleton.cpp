@@ -14,16 +14,18 @@ Skeleton::Skeleton(const Rig& rig, std::map<std::string, JointGeometry> geometry
   }
 }
 
-void Skeleton::update(const std::string& joint, const JointReading& r) {
+bool Skeleton::update(const std::string& joint, const JointReading& r) {
   auto it = readings_.find(joint);
   if (it == readings_.end()) fail(rig_.source, 0, "joint", "unknown joint '" + joint + "'");
   const Joint& j = *rig_.find_joint(joint);
   if (!std::isfinite(r.angles.theta_deg) || (j.dof == 2 && !std::isfinite(r.angles.phi_deg)) || !std::isfinite(r.t_s))
     fail(rig_.source, 0, "joint", "joint '" + joint + "': angles or time not finite");
+  if (it->second && it->second->t_s > r.t_s) return false;
   JointReading v = r;
   if (j.dof == 1) v.angles.phi_deg = 0.0;
   it->second = v;
   latest_ = latest_ ? std::max(*latest_, r.t_s) : r.t_s;
+  return true;
 }
 
 std::vector<SegmentPose> Skeleton::segments() const {

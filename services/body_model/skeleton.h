@@ -32,8 +32,10 @@ class Skeleton {
   Skeleton(const Rig& rig, std::map<std::string, JointGeometry> geometry);
   explicit Skeleton(const Rig& rig) : Skeleton(rig, default_geometry(rig)) {}
 
-  // Throws Error when the rig has no such joint, or the angles are not finite.
-  void update(const std::string& joint, const JointReading& r);
+  // Takes the reading unless the joint already holds a newer one (then
+  // false: a reading that came late). Throws Error when the rig has no such
+  // joint, or the angles or time are not finite.
+  bool update(const std::string& joint, const JointReading& r);
   // Every segment, parents first; a joint without a reading holds its zero pose.
   std::vector<SegmentPose> segments() const;
   const std::optional<JointReading>& reading(const std::string& joint) const;

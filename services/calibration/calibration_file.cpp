@@ -155,9 +155,10 @@ std::string calibration_yaml(const Calibration& cal) {
     }
   }
   if (!cal.joints.empty()) out += "joints:\n";
-  for (const auto& [id, c] : cal.joints)
-    put(out, "  %s:\n    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f}\n", id.c_str(), c.zero_deg, c.scale,
-        c.landmark_deg);
+  for (const auto& [id, c] : cal.joints) {
+    out += "  " + id + ":\n";  // ids of any length; put() formats numbers only
+    put(out, "    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f}\n", c.zero_deg, c.scale, c.landmark_deg);
+  }
   return out;
 }
 

@@ -29,6 +29,7 @@ int service_main(int argc, char** argv) {
   dds::add_service_options(app, so);
   return dds::run_service(app, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);
+    dds::check_rig_fits(rig);
     std::optional<calibration::Calibration> cal;
     if (!cal_path.empty()) {
       cal = calibration::load_calibration(cal_path);
@@ -70,7 +71,7 @@ int service_main(int argc, char** argv) {
     }
     if (in.lost() > 0) std::fprintf(stderr, "magdot-calibration: the middleware reported %ld samples lost\n", in.lost());
     out.flush(std::chrono::seconds(5));
-    c.dropped = gaps.missing();
+    c.dropped = gaps.missing() + in.pending();  // what a stop left in the queue
     if (gaps.reordered() > 0)
       std::fprintf(stderr, "magdot-calibration: %llu frames came after a later frame of their unit\n", gaps.reordered());
     status.final(c);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "dds/node.h"
 
 namespace magdot::dds {
 namespace {
@@ -34,6 +35,16 @@ msg::UnitFrame frame_msg(const UnitFrame& f, uint64_t seq) {
 }
 
 }  // namespace
+
+void check_rig_fits(const Rig& rig) {
+  if (rig.units.size() > static_cast<size_t>(kMaxInstances) || rig.joints.size() > static_cast<size_t>(kMaxInstances))
+    fail(rig.source, 0, "units", "more than " + std::to_string(kMaxInstances) + " units or joints: a stream holds " +
+                                      std::to_string(kMaxInstances) + " instances");
+  for (const auto& u : rig.units)
+    if (u.id.size() > 32) fail(rig.source, 0, "units", "id '" + u.id + "' is longer than 32 characters");
+  for (const auto& j : rig.joints)
+    if (j.id.size() > 32) fail(rig.source, 0, "joints", "id '" + j.id + "' is longer than 32 characters");
+}
 
 int64_t to_stamp_ns(double t_s) { return std::llround(t_s * 1e9); }
 double to_seconds(int64_t stamp_ns) { return static_cast<double>(stamp_ns) * 1e-9; }

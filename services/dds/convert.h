@@ -12,6 +12,10 @@
 
 namespace magdot::dds {
 
+// Throws Error naming the rig when its units or joints outnumber the
+// instances a stream holds (kMaxInstances), or an id is too long to carry.
+void check_rig_fits(const Rig& rig);
+
 int64_t to_stamp_ns(double t_s);
 double to_seconds(int64_t stamp_ns);
 

@@ -13,11 +13,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-// A stream keeps up to this many unacknowledged samples per instance (unit,
-// joint) before write() waits: a few seconds of a 200 Hz unit.
-constexpr int32_t kStreamDepth = 2000;
-constexpr int32_t kMaxInstances = 64;
-
 void stream_limits(fdds::ResourceLimitsQosPolicy& r) {
   r.max_instances = kMaxInstances;
   r.max_samples_per_instance = kStreamDepth;
@@ -104,9 +99,9 @@ fdds::DataReaderQos Node::reader_qos(Durability d) {
   if (d == Durability::kStream) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    // The listener takes every sample at once into the node's queue: a
-    // bound here would only make the reader refuse samples, which the
-    // writer then resends out of order.
+    // The listener takes every sample at once into the node's bounded
+    // queue (Reader): a bound here would only make the reader refuse
+    // samples, which the writer then resends out of order.
     q.resource_limits().max_samples = fdds::LENGTH_UNLIMITED;
     q.resource_limits().max_instances = fdds::LENGTH_UNLIMITED;
     q.resource_limits().max_samples_per_instance = fdds::LENGTH_UNLIMITED;

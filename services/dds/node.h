@@ -39,6 +39,12 @@ inline constexpr const char* kSkeletonTopic = "magdot/skeleton";
 inline constexpr const char* kCalibrationTopic = "magdot/calibration";
 inline constexpr const char* kStatusTopic = "magdot/status";
 
+// A stream writer keeps up to kStreamDepth unacknowledged samples per
+// instance (unit, joint) before write() waits: a few seconds of a 200 Hz
+// unit; and up to kMaxInstances instances.
+inline constexpr int32_t kStreamDepth = 2000;
+inline constexpr int32_t kMaxInstances = 64;
+
 // How a topic keeps its samples.
 enum class Durability {
   kStream,     // reliable, keep all, volatile: every sample reaches every matched reader
@@ -134,8 +140,16 @@ class Writer {
 };
 
 // A typed reader: the listener takes every sample into a queue that the
-// node's loop drains with pop(). Samples the middleware reports lost or
-// rejected are counted.
+// node's loop drains with pop(). The queue holds at most kMaxQueued samples:
+// beyond that the oldest is dropped and counted (overflowed()), so a
+// consumer that cannot keep up loses old samples, counted, rather than
+// memory and latency growing without end. (Holding samples back in the
+// listener would stall the participant's receive thread, and with it the
+// acknowledgements the node's own writers wait for.) Samples the middleware
+// reports lost or rejected are counted too.
+// Samples a Reader queues at most: 100 s of the ten-joint body at 50 Hz.
+inline constexpr size_t kMaxQueued = 100000;
+
 template <typename PubSub>
 class Reader : private fdds::DataReaderListener {
  public:
@@ -158,6 +172,12 @@ class Reader : private fdds::DataReaderListener {
     return s;
   }
   long received() const { return received_; }
+  long overflowed() const { return overflowed_; }
+  // Samples taken from the middleware and not yet popped.
+  size_t pending() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return queue_.size();
+  }
   // Samples the middleware reported lost, and refused.
   long lost() const { return lost_; }
   long rejected() const { return rejected_; }
@@ -177,6 +197,10 @@ class Reader : private fdds::DataReaderListener {
     bool any = false;
     while (reader->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      if (queue_.size() >= kMaxQueued) {
+        queue_.pop_front();
+        ++overflowed_;
+      }
       queue_.push_back(s);
       ++received_;
       any = true;
@@ -197,7 +221,7 @@ class Reader : private fdds::DataReaderListener {
   std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<Sample> queue_;
-  std::atomic<long> received_{0}, lost_{0}, rejected_{0};
+  std::atomic<long> received_{0}, lost_{0}, rejected_{0}, overflowed_{0};
 };
 
 }  // namespace magdot::dds

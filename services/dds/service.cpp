@@ -15,7 +15,7 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
                  "published before anyone listens (default 0: start at once)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for them before giving up (default 30)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(0.001, 86400.0));
 }
 
 void throw_wait_failed(const ServiceOptions& o, const std::string& topic) {

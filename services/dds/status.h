@@ -33,17 +33,19 @@ class SequenceGaps {
   void feed(const std::string& unit, unsigned long long seq) {
     auto [it, fresh] = units_.try_emplace(unit, Span{seq, seq, 0});
     Span& s = it->second;
+    if (!fresh && seq == 0 && s.first == 0) {  // a second 0: the source started again; close the old span
+      carried_ += missing_in(s);
+      s = Span{0, 0, 0};
+      fresh = true;
+    }
     if (!fresh && seq < s.newest) ++reordered_;
     s.first = std::min(s.first, seq);
     s.newest = std::max(s.newest, seq);
     ++s.received;
   }
   unsigned long long missing() const {
-    unsigned long long n = 0;
-    for (const auto& [unit, s] : units_) {
-      const unsigned long long span = s.newest - s.first + 1;
-      n += span > s.received ? span - s.received : 0;
-    }
+    unsigned long long n = carried_;
+    for (const auto& [unit, s] : units_) n += missing_in(s);
     return n;
   }
   unsigned long long reordered() const { return reordered_; }
@@ -52,8 +54,12 @@ class SequenceGaps {
   struct Span {
     unsigned long long first, newest, received;
   };
+  static unsigned long long missing_in(const Span& s) {
+    const unsigned long long span = s.newest - s.first + 1;
+    return span > s.received ? span - s.received : 0;
+  }
   std::map<std::string, Span> units_;
-  unsigned long long reordered_ = 0;
+  unsigned long long reordered_ = 0, carried_ = 0;
 };
 
 class StatusReporter {

@@ -7,7 +7,8 @@ namespace magdot::pipeline {
 
 TimeOrderBuffer::TimeOrderBuffer(const std::vector<std::string>& units, double window_s, size_t max_pending,
                                  Sink sink)
-    : window_s_(std::max(0.0, window_s)), max_pending_(std::max<size_t>(1, max_pending)), sink_(std::move(sink)) {
+    : learn_(units.empty()),
+      window_s_(std::max(0.0, window_s)), max_pending_(std::max<size_t>(1, max_pending)), sink_(std::move(sink)) {
   for (const auto& u : units) latest_[u] = -std::numeric_limits<double>::infinity();
 }
 
@@ -22,6 +23,7 @@ void TimeOrderBuffer::release_until(double t) {
 
 void TimeOrderBuffer::push(UnitFrame f) {
   auto it = latest_.find(f.unit);
+  if (it == latest_.end() && learn_) it = latest_.emplace(f.unit, f.t_s).first;
   if (it == latest_.end()) {  // not one of the merged streams: nothing waits for it
     sink_(f);
     return;

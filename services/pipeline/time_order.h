@@ -20,7 +20,9 @@ namespace magdot::pipeline {
 class TimeOrderBuffer {
  public:
   using Sink = std::function<void(const UnitFrame&)>;
-  // `units`: the units whose streams are merged; `window_s`: how far, in
+  // `units`: the units whose streams are merged (empty: every unit, learnt
+  // as its first frame comes; frames of a unit that joins late may then be
+  // late themselves); `window_s`: how far, in
   // frame time, a frame may come behind later ones; `max_pending`: frames
   // held at most before the earliest is released regardless.
   TimeOrderBuffer(const std::vector<std::string>& units, double window_s, size_t max_pending, Sink sink);
@@ -38,6 +40,7 @@ class TimeOrderBuffer {
 
   std::map<std::string, double> latest_;  // per unit: the newest time seen
   std::multimap<std::pair<double, long>, UnitFrame> held_;  // by (time, arrival)
+  bool learn_;
   double window_s_;
   size_t max_pending_;
   Sink sink_;

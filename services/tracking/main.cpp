@@ -4,6 +4,7 @@
 // magdot/joint_angles and, where a unit localised its partner's magnet,
 // magdot/magnet_pose.
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <deque>
 
@@ -36,6 +37,7 @@ int service_main(int argc, char** argv) {
   dds::add_service_options(app, so);
   return dds::run_service(app, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);
+    dds::check_rig_fits(rig);
     dds::Node node("magdot-tracking", dds::domain_from_env(so.domain));
     dds::StatusReporter status(node, "tracking");
     dds::Writer<msg::JointAnglesPubSubType> angles_out(node, dds::kJointAnglesTopic);
@@ -47,17 +49,30 @@ int service_main(int argc, char** argv) {
     // Frames wait for the calibration in force: its skin correction and
     // background references change the estimates.
     std::fprintf(stderr, "magdot-tracking: waiting for %s\n", dds::kCalibrationTopic);
+    // The first document of this rig is the one used; another rig's, or one
+    // that does not fit this rig, is refused and counted.
+    dds::Counters c;
+    const std::string rig_name = std::filesystem::path(rig.source).stem().string();
     std::optional<msg::CalibrationDoc> doc;
-    while (!doc && !dds::stop_requested()) doc = cal_in.pop(std::chrono::milliseconds(100));
-    if (!doc) return;
     std::optional<calibration::Calibration> cal;
-    if (!doc->yaml().empty()) {
-      cal = calibration::parse_calibration(doc->yaml(), std::string(dds::kCalibrationTopic) + " (" + doc->source() + ")");
-      cal->check_against(rig);
+    while (!doc && !dds::stop_requested()) {
+      auto d = cal_in.pop(std::chrono::milliseconds(100));
+      if (!d) continue;
+      try {
+        if (d->rig() != rig_name) fail(dds::kCalibrationTopic, 0, "rig", "for rig '" + d->rig().to_string() + "', not '" + rig_name + "'");
+        if (!d->yaml().empty()) {
+          cal = calibration::parse_calibration(d->yaml(), std::string(dds::kCalibrationTopic) + " (" + d->source() + ")");
+          cal->check_against(rig);
+        }
+        doc = d;
+      } catch (const Error& e) {
+        cal.reset();
+        c.refuse("magdot-tracking", e.what());
+      }
     }
+    if (!doc) return;
     std::fprintf(stderr, "magdot-tracking: calibration %s\n", doc->yaml().empty() ? "none (uncorrected frames)" : doc->source().c_str());
 
-    dds::Counters c;
     dds::SequenceGaps gaps;
     pipeline::TrackingStage stage(rig, cal ? &*cal : nullptr, to.tracking_method(), to.localizer(),
                                   [&](const Joint& j, double t, const tracking::JointEstimate& e) {
@@ -72,9 +87,10 @@ int service_main(int argc, char** argv) {
     pipeline::TimeOrderBuffer order(units, reorder_window_s, kMaxHeld, [&](const UnitFrame& f) { stage.feed(f); });
     auto last_frame = std::chrono::steady_clock::now();
     bool idle = true;
+    unsigned long long unprocessed = 0;  // left in the queue at a stop
     auto sync = [&] {
       const auto& k = stage.counts();
-      c.dropped = static_cast<unsigned long long>(k.unpaired + k.unsolved) + gaps.missing();
+      c.dropped = static_cast<unsigned long long>(k.unpaired + k.unsolved) + gaps.missing() + unprocessed;
     };
     while (!dds::stop_requested()) {
       const auto m = in.pop(std::chrono::milliseconds(100));
@@ -100,10 +116,12 @@ int service_main(int argc, char** argv) {
         c.refuse("magdot-tracking", e.what());
       }
     }
+    unprocessed = in.pending();
     order.flush();
     stage.finish();
     sync();
     angles_out.flush(std::chrono::seconds(5));
+    poses_out.flush(std::chrono::seconds(5));
     std::fprintf(stderr, "magdot-tracking: %s, %llu missing upstream, %ld out of time order\n",
                  pipeline::format_counts(stage.counts()).c_str(), gaps.missing(), order.late());
     if (in.lost() > 0) std::fprintf(stderr, "magdot-tracking: the middleware reported %ld samples lost\n", in.lost());

@@ -54,6 +54,11 @@ TEST(Skeleton, TheElbowTurnsTheForearmByItsAngleAndKeepsTheBones) {
   }
   EXPECT_EQ(s.updated_since(100.0), 1u);
   EXPECT_DOUBLE_EQ(*s.latest_t(), 135.0);
+  // A reading that came late does not turn the forearm back.
+  JointReading late;
+  late.t_s = 50;
+  EXPECT_FALSE(s.update("elbow_l", late));
+  EXPECT_DOUBLE_EQ(s.reading("elbow_l")->angles.theta_deg, 135.0);
 }
 
 TEST(Skeleton, ABallJointTurnsTheLimbByTheta) {

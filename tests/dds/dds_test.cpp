@@ -10,6 +10,7 @@
 #include "common/rig.h"
 #include "dds/convert.h"
 #include "dds/node.h"
+#include "dds/status.h"
 #include "magdot_idl/magdotPubSubTypes.h"
 
 namespace magdot::dds {
@@ -56,6 +57,17 @@ TEST(Dds, StreamDeliversEverySampleInOrder) {
   }
   EXPECT_EQ(r.received(), kN);
   EXPECT_EQ(r.lost(), 0);
+}
+
+TEST(SequenceGaps, CountsWhatNeverCameNotWhatCameLate) {
+  SequenceGaps g;
+  for (unsigned long long s : {0, 1, 3, 2, 4, 7}) g.feed("a", s);  // 2 late, 5 and 6 missing
+  g.feed("b", 10);
+  EXPECT_EQ(g.missing(), 2u);
+  EXPECT_EQ(g.reordered(), 1u);
+  g.feed("a", 0);  // the source started again
+  g.feed("a", 1);
+  EXPECT_EQ(g.missing(), 2u);
 }
 
 const char* kRig = R"(units:

@@ -63,7 +63,7 @@ TEST(Deploy, ComposeCommandsMatchThePrograms) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 9);  // four calibration steps, four services, the recorder
+  EXPECT_GE(checked, 10);  // simulate and three calibration steps, four services, two recorders
 }
 
 TEST(Deploy, TheImageIsBuiltByTheProjectsOwnSetUp) {
@@ -71,6 +71,9 @@ TEST(Deploy, TheImageIsBuiltByTheProjectsOwnSetUp) {
   EXPECT_NE(dockerfile.find("FROM debian:12"), std::string::npos);
   EXPECT_NE(dockerfile.find("scripts/bootstrap.sh build"), std::string::npos);
   EXPECT_NE(dockerfile.find("MAGDOT_TRANSPORT=udp"), std::string::npos);
+  // A host's build tree must not reach the image (its CMake cache names the host's paths).
+  const std::string ignore = read_file(source_path(".dockerignore"));
+  EXPECT_NE(ignore.find("build"), std::string::npos);
 }
 
 }  // namespace

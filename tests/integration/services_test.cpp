@@ -174,15 +174,12 @@ TEST(Services, LiveSimulationPublishesTheSimulatedSession) {
     }
     return r;
   };
-  auto a = rows(raw), b = rows(e.session);
+  // The recorder merges the units' streams back into time order: the file
+  // is a raw recording the tools read, row for row the simulated session.
+  const RunResult info = run_magdot({"recording", "info", raw});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto a = rows(raw), b = rows(e.session);
   ASSERT_EQ(a.size(), b.size());
-  // The topic carries each unit's frames in order; compare unit by unit.
-  auto by_unit = [](std::vector<std::vector<std::string>> r) {
-    std::stable_sort(r.begin(), r.end(), [](const auto& x, const auto& y) { return x[1] < y[1]; });
-    return r;
-  };
-  a = by_unit(a);
-  b = by_unit(b);
   double worst = 0;
   for (size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i][1], b[i][1]);

@@ -61,5 +61,17 @@ TEST(TimeOrderBuffer, TheWindowWaitsForFramesThatComeBehind) {
   EXPECT_EQ(b.late(), 0);
 }
 
+TEST(TimeOrderBuffer, WithoutAUnitListItLearnsTheUnits) {
+  std::vector<std::string> out;
+  // The window also covers a unit whose first frame comes after others'.
+  TimeOrderBuffer b({}, 1.0, 100, [&](const UnitFrame& f) { out.push_back(f.unit); });
+  b.push(frame("p", 1));
+  b.push(frame("p", 2));
+  b.push(frame("d", 1.5));
+  b.flush();
+  EXPECT_EQ(out, (std::vector<std::string>{"p", "d", "p"}));
+  EXPECT_EQ(b.late(), 0);
+}
+
 }  // namespace
 }  // namespace magdot::pipeline

@@ -12,6 +12,7 @@
 #include "common/results_csv.h"
 #include "dds/convert.h"
 #include "dds/node.h"
+#include "pipeline/time_order.h"
 #include "magdot_idl/magdotPubSubTypes.h"
 #include "verbs.h"
 
@@ -27,7 +28,7 @@ std::string no_commas(std::string s) {
 struct EchoOpts {
   std::string topic, out = "-";
   long count = 0;
-  double idle_s = 0, timeout_s = 0;
+  double idle_s = 0, timeout_s = 0, reorder_window_s = 5.0;
   int domain = -1;
 };
 
@@ -67,16 +68,24 @@ long echo(const EchoOpts& o) {
     return n;
   }
   if (t == dds::kRawTopic || t == dds::kCalibratedTopic) {
+    // A raw recording is in time order (SPEC §4): the units' streams come
+    // interleaved as the middleware hands them out, so they are merged first.
     RawRecordingWriter out(o.out);
+    constexpr size_t kMaxHeld = 100000;
+    pipeline::TimeOrderBuffer order({}, o.reorder_window_s, kMaxHeld, [&](const UnitFrame& f) { out.write(f); });
     const long n = take<msg::UnitFramePubSubType>(o, [&](const msg::UnitFrame& m) {
       UnitFrame f;
       f.unit = m.unit().to_string();
       f.t_s = dds::to_seconds(m.stamp_ns());
       for (const auto& s : m.readings())
         f.readings.push_back({s.sensor(), Eigen::Vector3d(s.bx_uT(), s.by_uT(), s.bz_uT()), s.temp_C(), 0.0, 0});
-      out.write(f);
+      order.push(std::move(f));
     });
+    order.flush();
     out.close();
+    if (order.late() > 0)
+      std::fprintf(stderr, "magdot echo: %ld frames came later than --reorder-window: the recording is out of order\n",
+                   order.late());
     return n;
   }
   if (t == dds::kMagnetPoseTopic) {
@@ -144,6 +153,10 @@ void add_echo_verb(CLI::App& app) {
   cmd->add_option("--idle", o->idle_s, "Stop when no sample came for this many seconds, after the first")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--timeout", o->timeout_s, "Stop after this many seconds in all (default 0: no limit)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--reorder-window", o->reorder_window_s,
+                  "magdot/raw and magdot/calibrated: seconds of frame time a frame may come behind later ones and "
+                  "still be written in time order (default 5)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--domain", o->domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, 232));
   cmd->callback([o] {
