@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
 
 #include <Eigen/Geometry>
@@ -38,7 +37,7 @@ int service_main(int argc, char** argv) {
     const Rig rig = load_rig(rig_path);
     dds::check_rig_fits(rig);
     body_model::Skeleton skeleton(rig);
-    if (body_id.empty()) body_id = std::filesystem::path(rig.source).stem().string();
+    if (body_id.empty()) body_id = dds::rig_name(rig);
     if (body_id.size() > 32) fail("", 0, "--body", "longer than 32 characters");
 
     dds::Node node("magdot-body-model", dds::domain_from_env(so.domain));

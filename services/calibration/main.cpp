@@ -4,7 +4,6 @@
 // and the calibration in force on magdot/calibration (transient-local).
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 
 #include "calibration/calibration_file.h"
 #include "calibration/thermal_calibration.h"
@@ -41,7 +40,7 @@ int service_main(int argc, char** argv) {
     dds::StatusReporter status(node, "calibration");
     dds::Writer<msg::CalibrationDocPubSubType> doc_writer(node, dds::kCalibrationTopic, dds::Durability::kLatched);
     msg::CalibrationDoc doc;
-    doc.rig(std::filesystem::path(rig.source).stem().string().substr(0, 32));
+    doc.rig(dds::rig_name(rig));
     doc.stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
                      std::chrono::system_clock::now().time_since_epoch()).count());
     doc.source(cal_path);

@@ -1,6 +1,7 @@
 #include "dds/convert.h"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <vector>
 
@@ -45,6 +46,8 @@ void check_rig_fits(const Rig& rig) {
   for (const auto& j : rig.joints)
     if (j.id.size() > 32) fail(rig.source, 0, "joints", "id '" + j.id + "' is longer than 32 characters");
 }
+
+std::string rig_name(const Rig& rig) { return std::filesystem::path(rig.source).stem().string().substr(0, 32); }
 
 int64_t to_stamp_ns(double t_s) { return std::llround(t_s * 1e9); }
 double to_seconds(int64_t stamp_ns) { return static_cast<double>(stamp_ns) * 1e-9; }

@@ -16,6 +16,11 @@ namespace magdot::dds {
 // instances a stream holds (kMaxInstances), or an id is too long to carry.
 void check_rig_fits(const Rig& rig);
 
+// The rig's name on the topics (the calibration's key, the skeleton's
+// default body id): its file's stem, cut to the 32 characters a key holds.
+// Calibration and tracking both call this, so their names always agree.
+std::string rig_name(const Rig& rig);
+
 int64_t to_stamp_ns(double t_s);
 double to_seconds(int64_t stamp_ns);
 

@@ -4,7 +4,6 @@
 // magdot/joint_angles and, where a unit localised its partner's magnet,
 // magdot/magnet_pose.
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
 #include <deque>
 
@@ -52,7 +51,7 @@ int service_main(int argc, char** argv) {
     // The first document of this rig is the one used; another rig's, or one
     // that does not fit this rig, is refused and counted.
     dds::Counters c;
-    const std::string rig_name = std::filesystem::path(rig.source).stem().string();
+    const std::string rig_name = dds::rig_name(rig);
     std::optional<msg::CalibrationDoc> doc;
     std::optional<calibration::Calibration> cal;
     while (!doc && !dds::stop_requested()) {
