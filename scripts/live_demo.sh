@@ -55,8 +55,40 @@ wait "$echo_angles" "$echo_skeleton" || true
 cleanup
 for p in "${pids[@]}"; do wait "$p" || true; done
 trap - EXIT
-for s in acquisition calibration tracking body_model; do tail -n 1 "$out/$s.log"; done
+for s in acquisition calibration tracking body_model; do grep "^$s: received=" "$out/$s.log" | tail -n 1; done
 grep -h "samples from" "$out/echo_angles.log" "$out/echo_skeleton.log"
+
+echo "== accounting (every sample in one bucket at every stage, docs/services.md)"
+# count SERVICE KEY: a number from the service's last line (0 when absent).
+count() {
+  grep "^$1: received=" "$out/$1.log" | tail -n 1 | tr ' ' '\n' | awk -F= -v k="$2" '$1 == k { print $2; f = 1 } END { if (!f) print 0 }'
+}
+# Arrived at SERVICE: what it received, and what it found missing in
+# transit (sequence gaps, samples the middleware lost or rejected).
+arrived() { echo $(( $(count "$1" received) + $(count "$1" lost.gap) + $(count "$1" lost.middleware) + $(count "$1" lost.rejected) )); }
+sent() { echo $(( $(count "$1" published) - $(count "$1" lost.unacknowledged) )); }
+unaccounted=0
+printf '%-12s %9s %9s %9s %9s %9s %9s %12s\n' stage received published consumed refused dropped lost unaccounted
+for s in acquisition calibration tracking body_model; do
+  u=$(count $s unaccounted)
+  unaccounted=$(( unaccounted + ${u#-} ))
+  printf '%-12s %9s %9s %9s %9s %9s %9s %12s\n' $s "$(count $s received)" "$(count $s published)" \
+    "$(count $s consumed)" "$(count $s refused)" "$(count $s dropped)" "$(count $s lost)" "$u"
+done
+# Between the stages: what one published and its readers acknowledged
+# arrived at the next, or is counted missing there.
+for hop in acquisition:calibration calibration:tracking tracking:body_model; do
+  from=${hop%%:*} to=${hop##*:}
+  d=$(( $(sent "$from") - $(arrived "$to") ))
+  unaccounted=$(( unaccounted + ${d#-} ))
+  printf '%-12s %s -> %s: %s sent, %s arrived or counted missing\n' hop "$from" "$to" "$(sent "$from")" "$(arrived "$to")"
+done
+lost=0 dropped=0 refused=0
+for s in acquisition calibration tracking body_model; do
+  lost=$(( lost + $(count $s lost) )) dropped=$(( dropped + $(count $s dropped) )) refused=$(( refused + $(count $s refused) ))
+done
+echo "accounting: $(count acquisition published) frames published, $(count tracking published) angles," \
+  "$(count body_model published) skeletons; lost $lost, dropped $dropped, refused $refused; unaccounted $unaccounted"
 
 echo "== live accuracy ($out/live_angles.csv against the truth)"
 "$magdot" eval --truth "$out/truth.csv" --angles "$out/live_angles.csv"

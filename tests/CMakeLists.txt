@@ -40,6 +40,9 @@ add_test(NAME AccuracyTableScript
 set_tests_properties(AccuracyTableScript PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "\\| knee_gait \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| 1\\.[01][0-9] \\|")
 magdot_test(dds_test SOURCES dds/dds_test.cpp LIBS magdot_dds DDS)
+add_dependencies(dds_test magdot)
+magdot_test(service_nodes_test SOURCES dds/service_nodes_test.cpp
+  LIBS magdot_calibration_node magdot_tracking_node magdot_body_model_node magdot_acquisition DDS)
 magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration DDS)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp LIBS magdot_body_model)

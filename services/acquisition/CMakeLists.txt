@@ -6,5 +6,8 @@ add_library(magdot_acquisition STATIC
   sim/simulator.cpp)
 target_link_libraries(magdot_acquisition PUBLIC magdot_common)
 
-add_executable(magdot-acquisition main.cpp)
-target_link_libraries(magdot-acquisition PRIVATE magdot_acquisition magdot_dds)
+# The service over DDS (node/), a thin main over it.
+add_library(magdot_acquisition_node STATIC node/acquisition_service.cpp)
+target_link_libraries(magdot_acquisition_node PUBLIC magdot_acquisition magdot_dds)
+add_executable(magdot-acquisition node/main.cpp)
+target_link_libraries(magdot-acquisition PRIVATE magdot_acquisition_node)

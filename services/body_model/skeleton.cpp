@@ -50,4 +50,9 @@ size_t Skeleton::updated_since(double t_s) const {
   return n;
 }
 
+void Skeleton::restart() {
+  for (auto& [joint, r] : readings_) r.reset();
+  latest_.reset();
+}
+
 }  // namespace magdot::body_model

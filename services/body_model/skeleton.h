@@ -36,6 +36,9 @@ class Skeleton {
   // false: a reading that came late). Throws Error when the rig has no such
   // joint, or the angles or time are not finite.
   bool update(const std::string& joint, const JointReading& r);
+  // Forgets every reading: the source started a new session, whose times
+  // need not follow the old ones.
+  void restart();
   // Every segment, parents first; a joint without a reading holds its zero pose.
   std::vector<SegmentPose> segments() const;
   const std::optional<JointReading>& reading(const std::string& joint) const;

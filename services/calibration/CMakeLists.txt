@@ -5,5 +5,8 @@ add_library(magdot_calibration STATIC
   thermal_calibration.cpp)
 target_link_libraries(magdot_calibration PUBLIC magdot_common)
 
-add_executable(magdot-calibration main.cpp)
-target_link_libraries(magdot-calibration PRIVATE magdot_calibration magdot_dds)
+# The service over DDS (node/), a thin main over it.
+add_library(magdot_calibration_node STATIC node/calibration_service.cpp)
+target_link_libraries(magdot_calibration_node PUBLIC magdot_calibration magdot_dds)
+add_executable(magdot-calibration node/main.cpp)
+target_link_libraries(magdot-calibration PRIVATE magdot_calibration_node)

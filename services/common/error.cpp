@@ -11,7 +11,7 @@ std::string where(const std::string& file, long line, const std::string& key) {
 
 void fail(const std::string& file, long line, const std::string& key, const std::string& reason) {
   const std::string w = where(file, line, key);
-  throw Error(w.empty() ? reason : w + ": " + reason);
+  throw Error(w.empty() ? reason : w + ": " + reason, key);
 }
 
 }  // namespace magdot

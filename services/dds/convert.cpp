@@ -1,7 +1,9 @@
 #include "dds/convert.h"
 
 #include <cmath>
+#include <chrono>
 #include <filesystem>
+#include <random>
 #include <limits>
 #include <vector>
 
@@ -16,10 +18,11 @@ void check_id(const std::string& id) {
   if (id.size() > 32) fail("", 0, "id", "'" + id + "' is longer than the 32 characters a topic carries");
 }
 
-msg::UnitFrame frame_msg(const UnitFrame& f, uint64_t seq) {
+msg::UnitFrame frame_msg(const UnitFrame& f, uint64_t session, uint64_t seq) {
   check_id(f.unit);
   msg::UnitFrame m;
   m.unit(f.unit);
+  m.session(session);
   m.seq(seq);
   m.stamp_ns(to_stamp_ns(f.t_s));
   m.readings().reserve(f.readings.size());
@@ -50,10 +53,17 @@ void check_rig_fits(const Rig& rig) {
 std::string rig_name(const Rig& rig) { return std::filesystem::path(rig.source).stem().string().substr(0, 32); }
 
 int64_t to_stamp_ns(double t_s) { return std::llround(t_s * 1e9); }
+
+uint64_t new_session_id() {
+  std::random_device rd;
+  const uint64_t id = (static_cast<uint64_t>(rd()) << 32) ^ rd() ^
+                      static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
+  return id == 0 ? 1 : id;
+}
 double to_seconds(int64_t stamp_ns) { return static_cast<double>(stamp_ns) * 1e-9; }
 
-msg::UnitFrame raw_frame_msg(const UnitFrame& f, uint64_t seq, const SensorModel& model) {
-  msg::UnitFrame m = frame_msg(f, seq);
+msg::UnitFrame raw_frame_msg(const UnitFrame& f, uint64_t session, uint64_t seq, const SensorModel& model) {
+  msg::UnitFrame m = frame_msg(f, session, seq);
   for (size_t i = 0; i < f.readings.size(); ++i) {
     bool clipped = false;
     for (int a = 0; a < 3; ++a) clipped = clipped || model.axis_clipped(f.readings[i].b_uT, a);
@@ -62,8 +72,8 @@ msg::UnitFrame raw_frame_msg(const UnitFrame& f, uint64_t seq, const SensorModel
   return m;
 }
 
-msg::UnitFrame calibrated_frame_msg(const UnitFrame& f, uint64_t seq) {
-  msg::UnitFrame m = frame_msg(f, seq);
+msg::UnitFrame calibrated_frame_msg(const UnitFrame& f, uint64_t session, uint64_t seq) {
+  msg::UnitFrame m = frame_msg(f, session, seq);
   for (size_t i = 0; i < f.readings.size(); ++i) {
     auto& s = m.readings()[i];
     s.sigma_uT(static_cast<float>(f.readings[i].sigma_uT));
@@ -80,6 +90,9 @@ UnitFrame from_msg(const msg::UnitFrame& m, const Rig& rig, const std::string& t
   const Unit* u = rig.find_unit(f.unit);
   if (!u) fail(topic, 0, "unit", "unknown unit '" + f.unit + "' (not in " + rig.source + ")");
   std::vector<bool> seen(u->sensors_mm.size(), false);
+  if (m.readings().size() > seen.size())
+    fail(topic, 0, "readings", "unit " + f.unit + ": " + std::to_string(m.readings().size()) + " readings for its " +
+                                   std::to_string(seen.size()) + " sensors");
   for (const auto& s : m.readings()) {
     const std::string where = "unit " + f.unit + " sensor " + std::to_string(s.sensor());
     if (s.sensor() >= seen.size())
@@ -96,15 +109,22 @@ UnitFrame from_msg(const msg::UnitFrame& m, const Rig& rig, const std::string& t
       fail(topic, 0, "readings", where + ": not a finite number");
     f.readings.push_back(r);
   }
-  if (f.readings.empty()) fail(topic, 0, "readings", "unit " + f.unit + ": a frame without readings");
+  // A frame holds every sensor of its unit: a partial one would be tracked
+  // on fewer sensors with nothing to say so.
+  if (f.readings.size() != seen.size())
+    fail(topic, 0, "readings", "unit " + f.unit + ": " + std::to_string(f.readings.size()) + " of its " +
+                                   std::to_string(seen.size()) + " sensors in one frame");
   return f;
 }
 
-msg::JointAngles joint_angles_msg(const Joint& j, double t_s, const tracking::JointEstimate& e) {
+msg::JointAngles joint_angles_msg(const Joint& j, double t_s, const tracking::JointEstimate& e, uint64_t session,
+                                 uint64_t seq) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   check_id(j.id);
   msg::JointAngles m;
   m.joint(j.id);
+  m.session(session);
+  m.seq(seq);
   m.stamp_ns(to_stamp_ns(t_s));
   m.dof(static_cast<uint8_t>(j.dof));
   m.theta_deg(e.angles.theta_deg);

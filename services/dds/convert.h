@@ -24,16 +24,22 @@ std::string rig_name(const Rig& rig);
 int64_t to_stamp_ns(double t_s);
 double to_seconds(int64_t stamp_ns);
 
+// A fresh session id for a source's run: random and non-zero.
+uint64_t new_session_id();
+
 // magdot/raw: the readings as read, `clipped` set where an axis is at range.
-msg::UnitFrame raw_frame_msg(const UnitFrame& f, uint64_t seq, const SensorModel& model);
+msg::UnitFrame raw_frame_msg(const UnitFrame& f, uint64_t session, uint64_t seq, const SensorModel& model);
 // magdot/calibrated: the corrected readings with their σ and clipped axes.
-msg::UnitFrame calibrated_frame_msg(const UnitFrame& f, uint64_t seq);
+msg::UnitFrame calibrated_frame_msg(const UnitFrame& f, uint64_t session, uint64_t seq);
 // Back to a frame, checked against the rig: an unknown unit, a sensor index
-// out of range, a repeated sensor or a non-finite value throws Error naming
-// the topic and the unit.
+// out of range, a repeated or missing sensor (a frame holds exactly its
+// unit's sensors) or a non-finite value throws Error naming the topic, the
+// unit and the field (Error::key: unit, sensor, readings).
 UnitFrame from_msg(const msg::UnitFrame& m, const Rig& rig, const std::string& topic);
 
-msg::JointAngles joint_angles_msg(const Joint& j, double t_s, const tracking::JointEstimate& e);
+// `session` and `seq`: those of the proximal frame the angles come from.
+msg::JointAngles joint_angles_msg(const Joint& j, double t_s, const tracking::JointEstimate& e, uint64_t session,
+                                 uint64_t seq);
 msg::MagnetPose magnet_pose_msg(const std::string& observer, const std::string& target, double t_s,
                                 const tracking::MagnetEstimate& e);
 // What each unit of a joint sees of its partner's magnet: the localiser's

@@ -2,6 +2,8 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <mutex>
+#include <thread>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -41,9 +43,48 @@ void install_signal_handlers() {
 bool stop_requested() { return g_stop; }
 void request_stop() { g_stop = true; }
 
+static std::atomic<bool> g_watchdog{false};
+
+void enable_exit_watchdog() { g_watchdog = true; }
+
+void arm_exit_watchdog(const std::string& name) {
+  if (!g_watchdog) return;
+  static std::once_flag once;
+  const auto deadline = kTeardownDeadline;
+  std::call_once(once, [name, deadline] {
+    std::thread([name, deadline] {
+      std::this_thread::sleep_for(deadline);
+      // The counts are out already: only the middleware's teardown is left.
+      std::fprintf(stderr, "%s: the middleware did not shut down within %.1f s; exiting without it\n", name.c_str(),
+                   std::chrono::duration<double>(deadline).count());
+      std::fflush(stderr);
+      std::_Exit(0);
+    }).detach();
+  });
+}
+
+static void apply_liveliness_defaults(fdds::DomainParticipantQos& qos) {
+  auto& d = qos.wire_protocol().builtin.discovery_config;
+  const eprosima::fastrtps::rtps::DiscoverySettings library_default;
+  // A participant that dies unannounced (SIGKILL) holds its writers'
+  // histories until its lease ends: 20 s by default. Ours end in 3 s, so a
+  // dead reader stops holding back the stream soon; a profile that sets
+  // other values keeps them.
+  if (d.leaseDuration == library_default.leaseDuration &&
+      d.leaseDuration_announcementperiod == library_default.leaseDuration_announcementperiod) {
+    d.leaseDuration = eprosima::fastrtps::Duration_t(kLeaseDuration.count() / 1000.0);
+    d.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(kLeaseDuration.count() / 3000.0);
+  }
+}
+
 Node::Node(const std::string& name, int domain) : name_(name) {
-  fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+  // The default QoS, which a profiles file (FASTRTPS_DEFAULT_PROFILES_FILE,
+  // or DEFAULT_FASTRTPS_PROFILES.xml in the working directory) sets.
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  factory->load_profiles();  // once per process; reads the file named by the variable
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
+  apply_liveliness_defaults(qos);
   // MAGDOT_TRANSPORT=udp leaves out shared memory: containers that share a
   // kernel but not /dev/shm would otherwise try it and lose the samples.
   if (const char* t = std::getenv("MAGDOT_TRANSPORT"); t && std::string(t) == "udp") {
@@ -80,6 +121,7 @@ fdds::DataWriterQos Node::writer_qos(Durability d) {
   // Acknowledgements free the writer's history: ask for them often, so a
   // fast stream does not wait on the default 3 s heartbeat.
   q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(kMaxBlocking.count() / 1000.0);
   if (d == Durability::kStream) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;

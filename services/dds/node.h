@@ -39,10 +39,12 @@ inline constexpr const char* kSkeletonTopic = "magdot/skeleton";
 inline constexpr const char* kCalibrationTopic = "magdot/calibration";
 inline constexpr const char* kStatusTopic = "magdot/status";
 
-// A stream writer keeps up to kStreamDepth unacknowledged samples per
-// instance (unit, joint) before write() waits: a few seconds of a 200 Hz
-// unit; and up to kMaxInstances instances.
-inline constexpr int32_t kStreamDepth = 2000;
+// A stream writer keeps at most kStreamDepth unacknowledged samples per
+// instance (unit, joint) before write() waits for its readers: more in
+// flight only lets a fast source run ahead of its readers, and a reliable
+// writer pays for every unacknowledged sample at each heartbeat. Up to
+// kMaxInstances instances (Fast DDS wants room for all of them).
+inline constexpr int32_t kStreamDepth = 32;
 inline constexpr int32_t kMaxInstances = 64;
 
 // How a topic keeps its samples.
@@ -51,6 +53,10 @@ enum class Durability {
   kLatched,    // reliable, keep last 1 per instance, transient-local: late joiners get the last
 };
 
+// A participant that stops announcing itself for this long is taken for
+// dead and its endpoints unmatched (unless a profile sets other values).
+inline constexpr std::chrono::milliseconds kLeaseDuration{3000};
+
 // The domain: `--domain` when given, else MAGDOT_DOMAIN, else 0.
 int domain_from_env(int given = -1);
 
@@ -58,6 +64,13 @@ int domain_from_env(int given = -1);
 void install_signal_handlers();
 bool stop_requested();
 void request_stop();
+// In a service process (enable_exit_watchdog(), by run_service), ends the
+// process with exit code 0 kTeardownDeadline after it has reported its
+// counts, if it is still running then: a middleware stuck in its teardown
+// cannot hold it. Armed once; elsewhere (tests in-process) it does nothing.
+inline constexpr std::chrono::milliseconds kTeardownDeadline{2500};
+void enable_exit_watchdog();
+void arm_exit_watchdog(const std::string& name);
 
 class Node {
  public:
@@ -84,8 +97,19 @@ class Node {
   fdds::Subscriber* subscriber_ = nullptr;
 };
 
-// A typed writer. write() waits while the readers' histories are full (a
-// reliable stream never drops): it returns false only when asked to stop.
+// How long one write() may block on full reader histories (the QoS
+// max_blocking_time), and how long a writer keeps trying in such slices
+// before it gives a sample up as unsent (kWritePatience; a source that
+// can wait for its readers sets no limit).
+inline constexpr std::chrono::milliseconds kMaxBlocking{100};
+inline constexpr std::chrono::milliseconds kWritePatience{2000};
+
+// A typed writer. write() blocks at most kMaxBlocking at a time while the
+// readers' histories are full and gives up after its patience, or at a
+// stop: what it could not send is counted (unsent()). close() waits, up to
+// a deadline, for the readers to acknowledge what was written, and counts
+// what they had not by then (unacknowledged()): a stop never waits forever
+// on a reader that does not answer.
 template <typename PubSub>
 class Writer {
  public:
@@ -95,9 +119,15 @@ class Writer {
     writer_ = node.publisher()->create_datawriter(t, Node::writer_qos(d));
     if (!writer_) throw std::runtime_error("cannot create a writer on " + topic);
   }
-  ~Writer() { node_.publisher()->delete_datawriter(writer_); }
+  ~Writer() {
+    if (!closed_) close(std::chrono::milliseconds(0));
+    node_.publisher()->delete_datawriter(writer_);
+  }
+  // No limit: wait for the readers as long as it takes (until a stop).
+  void wait_without_limit() { patience_.reset(); }
   bool write(Sample& s) {
     using RC = eprosima::fastrtps::types::ReturnCode_t;
+    const auto give_up = std::chrono::steady_clock::now() + patience_.value_or(std::chrono::milliseconds(0));
     while (true) {
       // The overload with a handle returns a code (the other one a bool).
       const RC rc = writer_->write(&s, fdds::HANDLE_NIL);
@@ -105,8 +135,11 @@ class Writer {
       if (rc != RC::RETCODE_TIMEOUT && rc != RC::RETCODE_OUT_OF_RESOURCES)
         throw std::runtime_error("writing on " + writer_->get_topic()->get_name() + " failed (DDS return code " +
                                  std::to_string(rc()) + ")");
-      ++stalls_;  // the readers' histories are full: wait for them
-      if (stop_requested()) return false;
+      ++stalls_;  // the readers' histories are full: wait for them, in slices
+      if (stop_requested() || (patience_ && std::chrono::steady_clock::now() >= give_up)) {
+        ++unsent_;
+        return false;
+      }
     }
   }
   int matched() const {
@@ -126,17 +159,41 @@ class Writer {
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
     return true;
   }
-  // Waits until every matched reader has acknowledged what was written.
-  bool flush(std::chrono::milliseconds timeout) {
-    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout.count() / 1000.0)) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  // Waits up to `deadline` until every matched reader has acknowledged
+  // what was written; true when they all had.
+  bool flush(std::chrono::milliseconds deadline) {
+    using RC = eprosima::fastrtps::types::ReturnCode_t;
+    const auto end = std::chrono::steady_clock::now() + deadline;
+    while (true) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+      const auto slice = std::max(std::chrono::milliseconds(0), std::min(left, std::chrono::milliseconds(100)));
+      if (writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(slice.count() / 1000.0)) == RC::RETCODE_OK)
+        return true;
+      if (left <= std::chrono::milliseconds(0)) return false;
+    }
+  }
+  // The last flush: what is still unacknowledged after `deadline` is taken
+  // out of the history (so that tearing down waits for nobody) and counted.
+  long close(std::chrono::milliseconds deadline) {
+    if (closed_) return unacknowledged_;
+    closed_ = true;
+    if (!flush(deadline)) {
+      size_t removed = 0;
+      writer_->clear_history(&removed);
+      unacknowledged_ = static_cast<long>(removed);
+    }
+    return unacknowledged_;
   }
   long stalls() const { return stalls_; }
+  long unsent() const { return unsent_; }
+  long unacknowledged() const { return unacknowledged_; }
 
  private:
   Node& node_;
   fdds::DataWriter* writer_ = nullptr;
-  long stalls_ = 0;
+  std::optional<std::chrono::milliseconds> patience_ = kWritePatience;
+  long stalls_ = 0, unsent_ = 0, unacknowledged_ = 0;
+  bool closed_ = false;
 };
 
 // A typed reader: the listener takes every sample into a queue that the
@@ -169,8 +226,25 @@ class Reader : private fdds::DataReaderListener {
     if (!ready_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return std::nullopt;
     Sample s = std::move(queue_.front());
     queue_.pop_front();
+    ++popped_;
     return s;
   }
+  // At a stop: takes no more from the middleware, and returns how many
+  // samples it had delivered that were never popped (queued, or still in
+  // the reader's history), which are then discarded.
+  size_t detach() {
+    reader_->set_listener(nullptr);
+    std::lock_guard<std::mutex> lock(mutex_);
+    Sample s;
+    fdds::SampleInfo info;
+    size_t left = queue_.size();
+    while (reader_->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) ++left, ++received_;
+    queue_.clear();
+    return left;
+  }
+  // Samples handed out by pop().
+  long popped() const { return popped_; }
   long received() const { return received_; }
   long overflowed() const { return overflowed_; }
   // Samples taken from the middleware and not yet popped.
@@ -221,7 +295,7 @@ class Reader : private fdds::DataReaderListener {
   std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<Sample> queue_;
-  std::atomic<long> received_{0}, lost_{0}, rejected_{0}, overflowed_{0};
+  std::atomic<long> received_{0}, popped_{0}, lost_{0}, rejected_{0}, overflowed_{0};
 };
 
 }  // namespace magdot::dds

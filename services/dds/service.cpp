@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "dds/node.h"
+#include "dds/service_loop.h"
 
 namespace magdot::dds {
 
@@ -32,6 +33,7 @@ int run_service(CLI::App& app, int argc, char** argv, const std::function<void()
     return app.exit(e);
   }
   install_signal_handlers();
+  enable_exit_watchdog();
   try {
     body();
   } catch (const Error& e) {
@@ -42,6 +44,11 @@ int run_service(CLI::App& app, int argc, char** argv, const std::function<void()
     return 3;
   }
   return 0;
+}
+
+void run_until_stopped(ServiceNode& s, const std::string& name) {
+  while (!stop_requested()) s.step(std::chrono::milliseconds(100));
+  s.stop(kStopFlushDeadline);
 }
 
 }  // namespace magdot::dds

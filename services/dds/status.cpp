@@ -1,17 +1,83 @@
 #include "dds/status.h"
 
+#include <algorithm>
 #include <cstdio>
 
+#include "common/error.h"
 #include "dds/convert.h"
 
 namespace magdot::dds {
+namespace {
 
-void Counters::refuse(const std::string& service, const std::string& reason) {
-  constexpr unsigned long long kPrinted = 20;
-  ++errors;
-  last_error = reason;
-  if (errors <= kPrinted) std::fprintf(stderr, "%s: refused: %s\n", service.c_str(), reason.c_str());
-  if (errors == kPrinted) std::fprintf(stderr, "%s: further refusals are counted only\n", service.c_str());
+Count sum(const std::map<std::string, Count>& m) {
+  Count n = 0;
+  for (const auto& [k, v] : m) n += v;
+  return n;
+}
+
+void append_by(std::string& s, const char* what, const std::map<std::string, Count>& m) {
+  for (const auto& [k, v] : m)
+    if (v > 0) s += std::string(" ") + what + "." + k + "=" + std::to_string(v);
+}
+
+}  // namespace
+
+void Counters::refuse(const std::string& service, const std::string& reason, const std::string& message) {
+  constexpr Count kPrinted = 20;
+  ++refused_by[reason.empty() ? "input" : reason];
+  last_error = message;
+  const Count n = refused();
+  if (n <= kPrinted) std::fprintf(stderr, "%s: refused: %s\n", service.c_str(), message.c_str());
+  if (n == kPrinted) std::fprintf(stderr, "%s: further refusals are counted only\n", service.c_str());
+}
+
+Count Counters::refused() const { return sum(refused_by); }
+Count Counters::dropped() const { return sum(dropped_by); }
+Count Counters::lost() const { return sum(lost_after) + sum(lost_before) + unacknowledged; }
+
+long long Counters::unaccounted() const {
+  const Count ended = (published_balances ? published : 0) + consumed + refused() + dropped() + sum(lost_after);
+  return static_cast<long long>(received) - static_cast<long long>(ended);
+}
+
+bool SequenceGaps::feed(const std::string& stream, Count session, Count seq, Clock::time_point now) {
+  auto it = streams_.find(stream);
+  if (it == streams_.end() || it->second.session != session) {
+    if (it != streams_.end()) carried_ += missing_in(it->second);
+    ++sessions_;
+    joined_after_ += seq;
+    streams_[stream] = Span{session, seq, seq, 1, now};
+    return true;
+  }
+  Span& s = it->second;
+  if (seq > s.newest) {
+    // At most what the source could have sent since the newest came, plus
+    // what a queue may lose at once; computed without overflow.
+    const double elapsed = std::chrono::duration<double>(now - s.newest_at).count();
+    const double allowed = static_cast<double>(kMaxBurst) + kMaxRateHz * std::max(0.0, elapsed);
+    if (static_cast<double>(seq - s.newest) > allowed) return false;
+    s.newest = seq;
+    s.newest_at = now;
+  } else {
+    ++reordered_;
+    s.first = std::min(s.first, seq);
+  }
+  ++s.received;
+  return true;
+}
+
+UnitFrame accept_frame(const msg::UnitFrame& m, const Rig& rig, SequenceGaps& gaps, const std::string& topic) {
+  const std::string unit = m.unit().to_string();
+  if (rig.find_unit(unit) && !gaps.feed(unit, m.session(), m.seq()))
+    fail(topic, 0, "seq", "unit " + unit + ": sequence number " + std::to_string(m.seq()) +
+                              " jumps further than the unit could have sent");
+  return from_msg(m, rig, topic);
+}
+
+Count SequenceGaps::missing() const {
+  Count n = carried_;
+  for (const auto& [stream, s] : streams_) n += missing_in(s);
+  return n;
 }
 
 StatusReporter::StatusReporter(Node& node, const std::string& service)
@@ -36,9 +102,13 @@ void StatusReporter::publish(const Counters& c) {
   s.rate_hz(dt > 0 ? static_cast<double>(c.published - last_published_) / dt : 0.0);
   s.received(c.received);
   s.published(c.published);
-  s.dropped(c.dropped);
-  s.errors(c.errors);
+  s.consumed(c.consumed);
+  s.dropped(c.dropped());
+  s.refused(c.refused());
+  s.lost(c.lost());
   s.last_error(c.last_error.substr(0, 255));
+  s.stream_stamp_ns(c.stream_stamp_ns);
+  s.sessions(c.sessions);
   writer_.write(s);
   last_ = now;
   last_published_ = c.published;
@@ -48,12 +118,21 @@ void StatusReporter::final(const Counters& c) {
   publish(c);
   writer_.flush(std::chrono::milliseconds(500));
   std::fprintf(stderr, "%s\n", format_counters(service_, c).c_str());
+  std::fflush(stderr);
+  arm_exit_watchdog(service_);
 }
 
 std::string format_counters(const std::string& service, const Counters& c) {
-  std::string s = service + ": " + std::to_string(c.received) + " received, " + std::to_string(c.published) +
-                  " published, " + std::to_string(c.dropped) + " dropped, " + std::to_string(c.errors) + " errors";
-  if (!c.last_error.empty()) s += " (last: " + c.last_error + ")";
+  std::string s = service + ": received=" + std::to_string(c.received) + " published=" + std::to_string(c.published) +
+                  " consumed=" + std::to_string(c.consumed) + " dropped=" + std::to_string(c.dropped()) +
+                  " refused=" + std::to_string(c.refused()) + " lost=" + std::to_string(c.lost());
+  append_by(s, "dropped", c.dropped_by);
+  append_by(s, "refused", c.refused_by);
+  append_by(s, "lost", c.lost_after);
+  append_by(s, "lost", c.lost_before);
+  if (c.unacknowledged > 0) s += " lost.unacknowledged=" + std::to_string(c.unacknowledged);
+  s += " unaccounted=" + std::to_string(c.unaccounted());
+  if (!c.last_error.empty()) s += " (last refusal: " + c.last_error + ")";
   return s;
 }
 

@@ -1,73 +1,103 @@
 #pragma once
-// magdot/status: what every service reports about itself, about once a
-// second and when it stops, and the same line on stderr at the end.
-#include <algorithm>
+// What became of every sample a service handled (docs/services.md,
+// "Nothing lost without being counted"), the sequence check that finds what
+// never came, and magdot/status: about once a second and when the service
+// stops, with the same counts as one line on stderr at the end.
 #include <chrono>
 #include <map>
 #include <string>
 
+#include "common/recording.h"
+#include "common/rig.h"
 #include "dds/node.h"
 #include "magdot_idl/magdotPubSubTypes.h"
 
 namespace magdot::dds {
 
-struct Counters {
-  unsigned long long received = 0;   // samples taken from the input topics
-  unsigned long long published = 0;  // samples written
-  unsigned long long dropped = 0;    // missing upstream (sequence gaps), or received but giving no output
-  unsigned long long errors = 0;     // received but refused (bad input); see last_error
-  std::string last_error;
+using Count = unsigned long long;
 
-  // Counts a refused sample: every reason is kept as last_error, the first
-  // few also go to stderr, one line each, so a bad stream does not flood it.
-  void refuse(const std::string& service, const std::string& reason);
+// Each received sample ends in exactly one bucket: published (it gave its
+// own output), consumed (used without an output of its own: a partner
+// frame, a reading the skeleton took), refused (bad input, by reason),
+// dropped (queue overflow, left at a stop, older than what is held) or lost
+// after receipt (no partner, no solution, not sent). Lost before receipt
+// (sequence gaps, what the middleware reported lost or rejected) and what
+// downstream never acknowledged are counted too, outside that balance.
+struct Counters {
+  Count received = 0;
+  Count published = 0;
+  Count consumed = 0;
+  std::map<std::string, Count> refused_by, dropped_by;
+  std::map<std::string, Count> lost_after;   // received, then lost: unpaired, unsolved, unsent
+  std::map<std::string, Count> lost_before;  // never received: gap, middleware, rejected
+  Count unacknowledged = 0;                  // published, not acknowledged by a reader at the stop
+  // false where the outputs are not one per input (the body model's
+  // skeletons): its inputs end as consumed instead.
+  bool published_balances = true;
+  std::string last_error;
+  int64_t stream_stamp_ns = 0;  // newest frame time handled
+  Count sessions = 0;           // upstream sessions seen
+
+  // Counts a refused sample under `reason`: the message is kept as
+  // last_error, the first few also go to stderr, one line each, so a bad
+  // stream does not flood it.
+  void refuse(const std::string& service, const std::string& reason, const std::string& message);
+  Count refused() const;
+  Count dropped() const;
+  Count lost() const;  // before and after receipt, and unacknowledged
+  // Received samples in no bucket: 0 when every sample is accounted for.
+  long long unaccounted() const;
 };
 
-// Frames lost upstream, from each unit's sequence numbers (the acquisition
-// numbers every unit's frames from 0; calibration keeps them): the numbers
-// between the first and the newest seen that have not come. Frames that
-// come after a later one of their unit are counted apart; once they come
-// they are no longer missing.
+// Samples lost upstream, from sequence numbers per stream (a unit, a joint)
+// and session (the run of the source that numbered them): the numbers
+// between the first and the newest seen of a session that have not come.
+// A new session (a restarted source) closes the old one's account. A jump
+// beyond what the source could have sent since its previous sample is
+// refused (feed() returns false), not counted as missing: one bad number
+// must not make the count jump by 10⁹.
 class SequenceGaps {
  public:
-  void feed(const std::string& unit, unsigned long long seq) {
-    auto [it, fresh] = units_.try_emplace(unit, Span{seq, seq, 0});
-    Span& s = it->second;
-    if (!fresh && seq == 0 && s.first == 0) {  // a second 0: the source started again; close the old span
-      carried_ += missing_in(s);
-      s = Span{0, 0, 0};
-      fresh = true;
-    }
-    if (!fresh && seq < s.newest) ++reordered_;
-    s.first = std::min(s.first, seq);
-    s.newest = std::max(s.newest, seq);
-    ++s.received;
-  }
-  unsigned long long missing() const {
-    unsigned long long n = carried_;
-    for (const auto& [unit, s] : units_) n += missing_in(s);
-    return n;
-  }
-  unsigned long long reordered() const { return reordered_; }
+  using Clock = std::chrono::steady_clock;
+  // Fastest frame rate a source may have (per stream), and the largest
+  // burst a queue can lose at once: the plausibility of a jump.
+  static constexpr double kMaxRateHz = 100000;
+  static constexpr Count kMaxBurst = kMaxQueued;
+
+  bool feed(const std::string& stream, Count session, Count seq, Clock::time_point now = Clock::now());
+  Count missing() const;
+  Count reordered() const { return reordered_; }
+  Count sessions() const { return sessions_; }
+  // Sequence numbers before the first one a session showed here (a stage
+  // that joined a stream already running): reported, not lost.
+  Count joined_after() const { return joined_after_; }
 
  private:
   struct Span {
-    unsigned long long first, newest, received;
+    Count session, first, newest, received;
+    Clock::time_point newest_at;
   };
-  static unsigned long long missing_in(const Span& s) {
-    const unsigned long long span = s.newest - s.first + 1;
+  static Count missing_in(const Span& s) {
+    const Count span = s.newest - s.first + 1;
     return span > s.received ? span - s.received : 0;
   }
-  std::map<std::string, Span> units_;
-  unsigned long long reordered_ = 0, carried_ = 0;
+  std::map<std::string, Span> streams_;
+  Count reordered_ = 0, carried_ = 0, sessions_ = 0, joined_after_ = 0;
 };
+
+// A unit frame from `topic`, taken in: its sequence number checked within
+// its unit's stream (an unknown unit has none), then the frame against the
+// rig (from_msg). Throws Error naming the field (key "seq" for a jump) when
+// refused; a refused frame of a known unit still counts as come.
+UnitFrame accept_frame(const msg::UnitFrame& m, const Rig& rig, SequenceGaps& gaps, const std::string& topic);
 
 class StatusReporter {
  public:
   StatusReporter(Node& node, const std::string& service);
   // Publishes when a second has passed since the last report.
   void tick(const Counters& c);
-  // Publishes now and prints the counts to stderr.
+  // Publishes now, waits a little for it to be acknowledged, and prints the
+  // counts to stderr.
   void final(const Counters& c);
 
  private:
@@ -76,9 +106,11 @@ class StatusReporter {
   std::string service_;
   Writer<msg::StatusPubSubType> writer_;
   std::chrono::steady_clock::time_point start_, last_;
-  unsigned long long last_published_ = 0;
+  Count last_published_ = 0;
 };
 
+// "<service>: received=N published=N consumed=N dropped=N refused=N lost=N
+// [lost.gap=N …] unaccounted=N": one line, key=value, for people and scripts.
 std::string format_counters(const std::string& service, const Counters& c);
 
 }  // namespace magdot::dds

@@ -63,6 +63,7 @@ void TrackingStage::feed(const UnitFrame& f) {
     if (!prox && !dist) continue;
     if (!prepared) prepared = Prepared{f.t_s, tracking::weigh_readings(*rig_.find_unit(f.unit), f)};
     if (prox) {
+      ++counts_.proximal;
       if (js.last_p_t >= 0 && f.t_s > js.last_p_t) js.period = std::min(js.period, f.t_s - js.last_p_t);
       js.last_p_t = f.t_s;
       if (js.pending) solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, nullptr);

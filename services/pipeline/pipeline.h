@@ -19,6 +19,7 @@ namespace magdot::pipeline {
 
 struct PipelineCounts {
   long frames = 0;      // unit frames read (or received)
+  long proximal = 0;    // of which a joint's proximal unit's: each gives an estimate, or is unpaired or unsolved
   long pairs = 0;       // proximal frames paired with a distal frame
   long unpaired = 0;    // proximal frames with no distal frame within half a period
   long unsolved = 0;    // pairs the tracker could not solve

@@ -40,4 +40,10 @@ void TimeOrderBuffer::push(UnitFrame f) {
 
 void TimeOrderBuffer::flush() { release_until(std::numeric_limits<double>::infinity()); }
 
+void TimeOrderBuffer::restart() {
+  flush();
+  for (auto& [unit, latest] : latest_) latest = -std::numeric_limits<double>::infinity();
+  released_t_ = -1e300;
+}
+
 }  // namespace magdot::pipeline

@@ -29,6 +29,9 @@ class TimeOrderBuffer {
   void push(UnitFrame f);
   // Releases everything held, in time order.
   void flush();
+  // Flushes, then starts afresh: a source started a new session, whose
+  // frame times need not follow the old ones.
+  void restart();
   size_t pending() const { return held_.size(); }
   // Frames released after a later frame had already gone out (their unit
   // came later than the buffer could wait); the tracking stage counts what

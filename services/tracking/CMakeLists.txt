@@ -8,7 +8,9 @@ add_library(magdot_tracking STATIC
   paper_angles.cpp)
 target_link_libraries(magdot_tracking PUBLIC magdot_common Ceres::ceres)
 
-# The service links the offline pipeline's TrackingStage, so live and
-# offline give the same numbers.
-add_executable(magdot-tracking main.cpp)
-target_link_libraries(magdot-tracking PRIVATE magdot_pipeline magdot_dds)
+# The service over DDS (node/) runs the offline pipeline's TrackingStage, so
+# live and offline give the same numbers; a thin main over it.
+add_library(magdot_tracking_node STATIC node/tracking_service.cpp)
+target_link_libraries(magdot_tracking_node PUBLIC magdot_pipeline magdot_dds)
+add_executable(magdot-tracking node/main.cpp)
+target_link_libraries(magdot-tracking PRIVATE magdot_tracking_node)

@@ -2,6 +2,7 @@
 // every sample of a stream in order, late joiners get the latched
 // calibration, and conversions refuse what does not fit the rig.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -11,7 +12,11 @@
 #include "dds/convert.h"
 #include "dds/node.h"
 #include "dds/status.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/utils/IPLocator.h>
 #include "magdot_idl/magdotPubSubTypes.h"
+#include "support/test_support.h"
 
 namespace magdot::dds {
 namespace {
@@ -61,13 +66,115 @@ TEST(Dds, StreamDeliversEverySampleInOrder) {
 
 TEST(SequenceGaps, CountsWhatNeverCameNotWhatCameLate) {
   SequenceGaps g;
-  for (unsigned long long s : {0, 1, 3, 2, 4, 7}) g.feed("a", s);  // 2 late, 5 and 6 missing
-  g.feed("b", 10);
+  for (unsigned long long s : {0, 1, 3, 2, 4, 7}) EXPECT_TRUE(g.feed("a", 1, s));  // 2 late, 5 and 6 missing
+  g.feed("b", 1, 10);
   EXPECT_EQ(g.missing(), 2u);
   EXPECT_EQ(g.reordered(), 1u);
-  g.feed("a", 0);  // the source started again
-  g.feed("a", 1);
+  EXPECT_EQ(g.joined_after(), 10u);  // b's stream was running before this reader came
+  // The source restarted: a new session numbers from 0 again; the old
+  // session's account is kept, the new one starts clean.
+  g.feed("a", 2, 0);
+  g.feed("a", 2, 1);
   EXPECT_EQ(g.missing(), 2u);
+  EXPECT_EQ(g.sessions(), 3u);  // a's two, b's one
+}
+
+TEST(SequenceGaps, RefusesJumpsNoSourceCouldMake) {
+  SequenceGaps g;
+  const auto t0 = SequenceGaps::Clock::now();
+  ASSERT_TRUE(g.feed("a", 1, 0, t0));
+  EXPECT_FALSE(g.feed("a", 1, 1'000'000'000, t0 + milliseconds(20)));
+  EXPECT_FALSE(g.feed("a", 1, ~0ull, t0 + milliseconds(20)));  // near 2^64: no wrap-around
+  EXPECT_EQ(g.missing(), 0u);
+  // A real loss of a few frames stays a gap.
+  ASSERT_TRUE(g.feed("a", 1, 6, t0 + milliseconds(40)));
+  EXPECT_EQ(g.missing(), 5u);
+  // After a long silence a large, plausible jump is a gap too.
+  ASSERT_TRUE(g.feed("a", 1, 6 + 300'000, t0 + std::chrono::seconds(10)));
+  EXPECT_EQ(g.missing(), 5u + 299'999u);
+}
+
+TEST(Counters, EverySampleInOneBucket) {
+  Counters c;
+  c.received = 10;
+  c.published = 6;
+  c.consumed = 1;
+  c.refuse("test", "readings", "a partial frame");
+  c.dropped_by["at stop"] = 1;
+  c.lost_after["unpaired"] = 1;
+  c.lost_before["gap"] = 3;  // never received: outside the balance
+  EXPECT_EQ(c.unaccounted(), 0);
+  EXPECT_EQ(c.lost(), 4u);
+  const std::string line = format_counters("test", c);
+  EXPECT_NE(line.find("refused=1"), std::string::npos) << line;
+  EXPECT_NE(line.find("refused.readings=1"), std::string::npos) << line;
+  EXPECT_NE(line.find("lost.gap=3"), std::string::npos) << line;
+  EXPECT_NE(line.find("unaccounted=0"), std::string::npos) << line;
+  c.received = 11;
+  EXPECT_EQ(c.unaccounted(), 1);
+}
+
+// A stop never waits for a reader that does not take: a recorder that is
+// stopped (SIGSTOP) acknowledges nothing, and what it had not acknowledged
+// by the deadline is counted.
+TEST(Dds, CloseCountsWhatNoReaderAcknowledged) {
+  const std::string d = std::to_string(test_domain());
+  test::Process echo("magdot", {"echo", kRawTopic, "--domain", d, "--timeout", "120", "--out", "/dev/null"});
+  Node a("test-a", test_domain());
+  Writer<msg::UnitFramePubSubType> w(a, kRawTopic);
+  ASSERT_TRUE(w.wait_for_readers(1, milliseconds(20000)));
+  msg::UnitFrame f;
+  f.unit("elbow_p");
+  f.readings().resize(10);
+  ASSERT_TRUE(w.write(f));
+  ASSERT_TRUE(w.flush(milliseconds(20000)));  // an answering reader acknowledges
+  echo.signal(SIGSTOP);
+  // The history holds kStreamDepth unacknowledged samples of an instance;
+  // beyond that a write waits its patience, then gives the sample up, counted.
+  for (int i = 0; i < kStreamDepth; ++i) EXPECT_TRUE(w.write(f)) << i;
+  const auto t_write = std::chrono::steady_clock::now();
+  EXPECT_FALSE(w.write(f));
+  EXPECT_GE(std::chrono::steady_clock::now() - t_write, kWritePatience);
+  EXPECT_EQ(w.unsent(), 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(w.close(milliseconds(300)), kStreamDepth);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
+  echo.signal(SIGCONT);
+  EXPECT_EQ(echo.finish(true).exit_code, 0);
+}
+
+// FASTRTPS_DEFAULT_PROFILES_FILE reaches the participant: the shipped
+// example profile's unicast-only discovery and lease take effect. (Each test
+// runs in a process of its own, so the variable is read afresh.)
+TEST(Dds, ProfileFileSetsTheParticipant) {
+  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/deploy/profiles/initial_peers.xml", 1);
+  Node n("test-profile", test_domain());
+  const auto qos = n.participant()->get_qos();
+  const auto& b = qos.wire_protocol().builtin;
+  ASSERT_EQ(b.initialPeersList.size(), 1u);
+  EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::ip_to_string(*b.initialPeersList.begin()), "127.0.0.1");
+  EXPECT_EQ(b.metatrafficUnicastLocatorList.size(), 1u);
+  EXPECT_TRUE(b.metatrafficMulticastLocatorList.empty());
+  EXPECT_EQ(b.discovery_config.leaseDuration.seconds, 5);  // the profile's, not the project's default
+  EXPECT_EQ(qos.name().to_string(), "test-profile");     // the node still names itself
+  ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+}
+
+TEST(Dds, WithoutAProfileTheProjectLeaseApplies) {
+  Node n("test-default", test_domain());
+  EXPECT_EQ(n.participant()->get_qos().wire_protocol().builtin.discovery_config.leaseDuration.seconds,
+            kLeaseDuration.count() / 1000);
+}
+
+TEST(DdsConvert, SessionsAndNumbersTravelWithTheFrame) {
+  UnitFrame f;
+  f.unit = "a";
+  f.readings = {{0, {1, 2, 3}, 35, 0.4, 0}};
+  const msg::UnitFrame m = raw_frame_msg(f, 77, 5, SensorModel{});
+  EXPECT_EQ(m.session(), 77u);
+  EXPECT_EQ(m.seq(), 5u);
+  EXPECT_NE(new_session_id(), 0u);
+  EXPECT_NE(new_session_id(), new_session_id());
 }
 
 const char* kRig = R"(units:
@@ -83,7 +190,7 @@ TEST(DdsConvert, FrameRoundTripsThroughTheCalibratedTopic) {
   f.unit = "a";
   f.t_s = 12.0625;
   f.readings = {{0, {1.5, -2.25, 3.0}, 35.5, 0.45, 0}, {1, {100.0, 0.0, -7.0}, 35.0, 0.6, 4}};
-  const UnitFrame g = from_msg(calibrated_frame_msg(f, 7), rig, kCalibratedTopic);
+  const UnitFrame g = from_msg(calibrated_frame_msg(f, 1, 7), rig, kCalibratedTopic);
   EXPECT_DOUBLE_EQ(g.t_s, 12.0625);
   ASSERT_EQ(g.readings.size(), 2u);
   EXPECT_EQ(g.readings[1].clipped_axes, 4);
@@ -110,6 +217,18 @@ TEST(DdsConvert, RefusesWhatTheRigDoesNotHave) {
   m.readings()[1].sensor(1);
   EXPECT_THROW(from_msg(m, rig, kRawTopic), Error);
   m.readings().clear();
+  EXPECT_THROW(from_msg(m, rig, kRawTopic), Error);
+  // A frame holds exactly its unit's sensors: one of two is refused, by name.
+  m.readings().resize(1);
+  m.readings()[0].sensor(0);
+  try {
+    from_msg(m, rig, kRawTopic);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.key(), "readings");
+    EXPECT_NE(std::string(e.what()).find("1 of its 2 sensors"), std::string::npos) << e.what();
+  }
+  m.readings().resize(3);
   EXPECT_THROW(from_msg(m, rig, kRawTopic), Error);
 }
 

@@ -48,16 +48,14 @@ const Elbow& elbow() {
   return e;
 }
 
+// A count from a service's last line, "<service>: received=N published=N …".
 long count_in(const std::string& text, const std::string& service, const std::string& what) {
-  // "<service>: N received, N published, N dropped, N errors"
-  const auto at = text.rfind("\n" + service + ": ") == std::string::npos ? text.find(service + ": ")
-                                                                         : text.rfind("\n" + service + ": ") + 1;
-  if (at == std::string::npos || (at > 0 && text[at - 1] != '\n')) return -1;
-  const auto line = text.substr(at, text.find('\n', at) - at);
-  const auto w = line.find(" " + what);
+  const auto at = text.rfind(service + ": received=");
+  if (at == std::string::npos) return -1;
+  const auto line = " " + text.substr(at, text.find('\n', at) - at);
+  const auto w = line.find(" " + what + "=");
   if (w == std::string::npos) return -1;
-  const auto start = line.rfind(' ', w - 1) + 1;
-  return std::stol(line.substr(start, w - start));
+  return std::stol(line.substr(w + what.size() + 2));
 }
 
 TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
@@ -98,9 +96,12 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
   EXPECT_EQ(count_in(cal.err, "calibration", "received"), frames) << cal.err;
   EXPECT_EQ(count_in(cal.err, "calibration", "published"), frames) << cal.err;
   EXPECT_EQ(count_in(trk.err, "tracking", "received"), frames) << trk.err;
-  EXPECT_EQ(count_in(trk.err, "tracking", "errors"), 0) << trk.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "refused"), 0) << trk.err;
   EXPECT_EQ(count_in(trk.err, "tracking", "dropped"), 0) << trk.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "lost"), 0) << trk.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "unaccounted"), 0) << trk.err;
   EXPECT_EQ(count_in(cal.err, "calibration", "dropped"), 0) << cal.err;
+  EXPECT_EQ(count_in(cal.err, "calibration", "unaccounted"), 0) << cal.err;
 
   const auto a = read_angles(live), b = read_angles(offline);
   ASSERT_EQ(a.size(), b.size());
@@ -210,7 +211,7 @@ TEST(Services, LiveDemoCarriesTheBodyToTheSkeleton) {
   const long angles = count_in(trk, "tracking", "published");
   EXPECT_EQ(angles, 10 * 1001) << trk;
   EXPECT_EQ(count_in(body, "body_model", "received"), angles) << body;
-  EXPECT_EQ(count_in(body, "body_model", "errors"), 0) << body;
+  EXPECT_EQ(count_in(body, "body_model", "refused"), 0) << body;
   EXPECT_EQ(static_cast<long>(read_angles(dir + "/live_angles.csv").size()), angles);
   // Every skeleton holds the twelve segments of config/rigs/body.yaml.
   std::map<std::string, int> rows_per_stamp;

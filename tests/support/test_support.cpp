@@ -8,7 +8,9 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -83,18 +85,36 @@ Process::~Process() {
   if (!done_) finish(true);
 }
 
-RunResult Process::finish(bool terminate) {
+RunResult Process::finish(bool terminate, int deadline_s) {
   if (done_) return result_;
-  if (terminate) ::kill(pid_, SIGTERM);
+  if (terminate) {
+    ::kill(pid_, SIGTERM);
+    ::kill(pid_, SIGCONT);  // a stopped process takes the signal only once it runs
+  }
   int status = 0;
   struct rusage usage {};
-  ::wait4(pid_, &status, 0, &usage);
+  // Every wait has a deadline: past it the process is killed, and its
+  // result says so (exit code 128 + SIGKILL, and a line in `err`).
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(deadline_s);
+  bool killed = false;
+  while (::wait4(pid_, &status, WNOHANG, &usage) == 0) {
+    if (!killed && std::chrono::steady_clock::now() > end) {
+      ::kill(pid_, SIGKILL);
+      killed = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   result_.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   result_.peak_rss_kb = usage.ru_maxrss;
   result_.out = read_file(out_path_);
   result_.err = read_file(err_path_);
+  if (killed) result_.err += "\n(killed: still running " + std::to_string(deadline_s) + " s after the wait began)\n";
   done_ = true;
   return result_;
+}
+
+void Process::signal(int sig) {
+  if (!done_) ::kill(pid_, sig);
 }
 
 RunResult run_magdot(const std::vector<std::string>& args) { return Process(MAGDOT_BIN, args).finish(); }

@@ -32,8 +32,12 @@ class Process {
   ~Process();  // terminates it if still running
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;
-  // Waits for it to end (SIGTERM first when `terminate`), returns the result.
-  RunResult finish(bool terminate = false);
+  // Waits for it to end (SIGTERM first when `terminate`), at most
+  // `deadline_s` seconds before it is killed; returns the result.
+  RunResult finish(bool terminate = false, int deadline_s = 600);
+  // Sends `sig` to it while it runs.
+  void signal(int sig);
+  int pid() const { return pid_; }
 
  private:
   int pid_ = -1;

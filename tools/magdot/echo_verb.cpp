@@ -33,9 +33,11 @@ struct EchoOpts {
 };
 
 // Takes samples until --count are in, --idle seconds pass without one (after
-// the first), --timeout seconds pass in all, or a signal; returns how many.
-template <typename PubSub, typename Write>
-long take(const EchoOpts& o, Write write) {
+// the first), --timeout seconds pass in all, or a signal; then `done`
+// completes the output while the participant still stands (its teardown
+// may be cut short by the exit watchdog). Returns how many.
+template <typename PubSub, typename Write, typename Done>
+long take(const EchoOpts& o, Write write, Done done) {
   dds::Node node("magdot-echo", dds::domain_from_env(o.domain));
   const bool latched = o.topic == dds::kCalibrationTopic || o.topic == dds::kStatusTopic;
   dds::Reader<PubSub> reader(node, o.topic, latched ? dds::Durability::kLatched : dds::Durability::kStream);
@@ -52,7 +54,19 @@ long take(const EchoOpts& o, Write write) {
     ++n;
     last = std::chrono::steady_clock::now();
   }
-  if (reader.lost() > 0) std::fprintf(stderr, "magdot echo: %ld samples lost on %s\n", reader.lost(), o.topic.c_str());
+  // Nothing taken from the middleware goes unsaid: what a stop left queued,
+  // what overflowed the queue, what the middleware lost or rejected.
+  const long left = static_cast<long>(reader.pending());
+  if (left > 0) std::fprintf(stderr, "magdot echo: %ld samples left unwritten at the stop\n", left);
+  if (reader.overflowed() > 0)
+    std::fprintf(stderr, "magdot echo: %ld samples dropped (queue overflow)\n", reader.overflowed());
+  if (reader.lost() + reader.rejected() > 0)
+    std::fprintf(stderr, "magdot echo: %ld samples lost and %ld rejected by the middleware on %s\n", reader.lost(),
+                 reader.rejected(), o.topic.c_str());
+  done();
+  std::fprintf(stderr, "magdot echo: %ld samples from %s\n", n, o.topic.c_str());
+  std::fflush(stderr);
+  dds::arm_exit_watchdog("magdot echo");
   return n;
 }
 
@@ -63,8 +77,7 @@ long echo(const EchoOpts& o) {
     const long n = take<msg::JointAnglesPubSubType>(o, [&](const msg::JointAngles& a) {
       out.row(dds::to_seconds(a.stamp_ns()), a.joint().to_string(), a.dof(), a.theta_deg(), a.phi_deg(), a.sigma_theta_deg(),
               a.sigma_phi_deg(), a.quality(), NAN, NAN);
-    });
-    out.close();
+    }, [&] { out.close(); });
     return n;
   }
   if (t == dds::kRawTopic || t == dds::kCalibratedTopic) {
@@ -80,9 +93,10 @@ long echo(const EchoOpts& o) {
       for (const auto& s : m.readings())
         f.readings.push_back({s.sensor(), Eigen::Vector3d(s.bx_uT(), s.by_uT(), s.bz_uT()), s.temp_C(), 0.0, 0});
       order.push(std::move(f));
+    }, [&] {
+      order.flush();
+      out.close();
     });
-    order.flush();
-    out.close();
     if (order.late() > 0)
       std::fprintf(stderr, "magdot echo: %ld frames came later than --reorder-window: the recording is out of order\n",
                    order.late());
@@ -97,8 +111,7 @@ long echo(const EchoOpts& o) {
       for (double v : p.moment_dir()) out.num(v, 6);
       out.num(p.moment_Am2(), 5).num(p.residual_uT(), 4).integer(p.iterations());
       out.end_row();
-    });
-    out.close();
+    }, [&] { out.close(); });
     return n;
   }
   if (t == dds::kSkeletonTopic) {
@@ -110,18 +123,19 @@ long echo(const EchoOpts& o) {
         for (double v : seg.orientation_wxyz()) out.num(v, 6);
         out.end_row();
       }
-    });
-    out.close();
+    }, [&] { out.close(); });
     return n;
   }
   if (t == dds::kStatusTopic) {
-    CsvWriter out(o.out, {"service", "rate_hz", "received", "published", "dropped", "errors", "last_error"});
+    CsvWriter out(o.out, {"service", "rate_hz", "received", "published", "consumed", "dropped", "refused", "lost",
+                          "stream_t_s", "sessions", "last_error"});
     const long n = take<msg::StatusPubSubType>(o, [&](const msg::Status& s) {
       out.str(s.service().to_string()).num(s.rate_hz(), 1).integer(long(s.received())).integer(long(s.published()));
-      out.integer(long(s.dropped())).integer(long(s.errors())).str(no_commas(s.last_error().to_string()));
+      out.integer(long(s.consumed())).integer(long(s.dropped())).integer(long(s.refused())).integer(long(s.lost()));
+      out.num(dds::to_seconds(s.stream_stamp_ns()), 6).integer(long(s.sessions()));
+      out.str(no_commas(s.last_error().to_string()));
       out.end_row();
-    });
-    out.close();
+    }, [&] { out.close(); });
     return n;
   }
   if (t == dds::kCalibrationTopic) {
@@ -130,8 +144,9 @@ long echo(const EchoOpts& o) {
     const long n = take<msg::CalibrationDocPubSubType>(o, [&](const msg::CalibrationDoc& d) {
       std::fprintf(f, "# from %s\n%s", d.source().empty() ? "(no calibration)" : d.source().c_str(), d.yaml().c_str());
       std::fflush(f);
+    }, [&] {
+      if (f != stdout) std::fclose(f);
     });
-    if (f != stdout) std::fclose(f);
     return n;
   }
   fail("", 0, "TOPIC", "unknown topic '" + t + "'");
@@ -161,8 +176,8 @@ void add_echo_verb(CLI::App& app) {
   cmd->add_option("--domain", o->domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, 232));
   cmd->callback([o] {
     dds::install_signal_handlers();
-    const long n = echo(*o);
-    std::fprintf(stderr, "magdot echo: %ld samples from %s\n", n, o->topic.c_str());
+    dds::enable_exit_watchdog();
+    echo(*o);
   });
 }
 

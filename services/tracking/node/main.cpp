@@ -1,0 +1,41 @@
+// magdot-tracking: takes calibrated unit frames from magdot/calibrated and
+// the calibration in force from magdot/calibration, tracks every joint of
+// the rig with the same TrackingStage as `magdot replay`, and publishes
+// magdot/joint_angles and, per unit, magdot/magnet_pose. The logic is
+// TrackingService.
+#include "common/rig.h"
+#include "dds/convert.h"
+#include "dds/service.h"
+#include "pipeline/tracker_options.h"
+#include "tracking/node/tracking_service.h"
+
+namespace magdot {
+
+int service_main(int argc, char** argv) {
+  CLI::App app{"MagDot tracking service: magdot/calibrated -> magdot/joint_angles, magdot/magnet_pose",
+               "magdot-tracking"};
+  dds::ServiceOptions so;
+  pipeline::TrackerOptions to;
+  std::string rig_path;
+  tracking::TrackingServiceOptions o;
+  app.add_option("--rig", rig_path, "Rig YAML file")->required()->check(CLI::ExistingFile);
+  app.add_option("--reorder-window", o.reorder_window_s,
+                 "Seconds of frame time a unit's frame may arrive behind later frames and still be paired in order; "
+                 "the latency paid for order (default 0.25; more when replaying faster than real time)")
+      ->check(CLI::NonNegativeNumber);
+  pipeline::add_tracker_options(&app, to, true);
+  dds::add_service_options(app, so);
+  return dds::run_service(app, argc, argv, [&] {
+    const Rig rig = load_rig(rig_path);
+    dds::check_rig_fits(rig);
+    o.method = to.tracking_method();
+    o.localizer = to.localizer();
+    tracking::TrackingService service(rig, o, dds::domain_from_env(so.domain));
+    dds::wait_for_subscribers(service.output(), so, dds::kJointAnglesTopic);
+    dds::run_until_stopped(service, "magdot-tracking");
+  });
+}
+
+}  // namespace magdot
+
+int main(int argc, char** argv) { return magdot::service_main(argc, argv); }

@@ -1,0 +1,158 @@
+#include "tracking/node/tracking_service.h"
+
+#include <cstdio>
+
+#include "common/error.h"
+#include "dds/convert.h"
+
+namespace magdot::tracking {
+namespace {
+
+// Frames the time-order buffer holds at most before it releases the
+// earliest regardless.
+constexpr size_t kMaxHeld = 4096;
+// Without frames for this long, the stream paused or a unit went quiet:
+// what waits is solved so its estimates go out now.
+constexpr std::chrono::milliseconds kIdleFlush{500};
+
+}  // namespace
+
+TrackingService::TrackingService(const Rig& rig, const TrackingServiceOptions& o, int domain)
+    : rig_(rig),
+      o_(o),
+      node_("magdot-tracking", domain),
+      status_(node_, "tracking"),
+      angles_out_(node_, dds::kJointAnglesTopic),
+      poses_out_(node_, dds::kMagnetPoseTopic),
+      cal_in_(node_, dds::kCalibrationTopic, dds::Durability::kLatched),
+      in_(node_, dds::kCalibratedTopic) {
+  std::fprintf(stderr, "magdot-tracking: waiting for %s\n", dds::kCalibrationTopic);
+}
+
+// The first document of this rig is the one used: its skin correction and
+// background references change the estimates. Another rig's, or one that
+// does not fit this rig, is refused and counted.
+void TrackingService::take_calibration(const msg::CalibrationDoc& d) {
+  const std::string rig_name = dds::rig_name(rig_);
+  try {
+    if (d.rig() != rig_name)
+      fail(dds::kCalibrationTopic, 0, "rig", "for rig '" + d.rig().to_string() + "', not '" + rig_name + "'");
+    if (!d.yaml().empty()) {
+      cal_ = calibration::parse_calibration(d.yaml(), std::string(dds::kCalibrationTopic) + " (" + d.source() + ")");
+      cal_->check_against(rig_);
+    }
+  } catch (const Error& e) {
+    cal_.reset();
+    c_.refuse("magdot-tracking", "calibration", e.what());
+    return;
+  }
+  std::fprintf(stderr, "magdot-tracking: calibration %s\n",
+               d.yaml().empty() ? "none (uncorrected frames)" : d.source().c_str());
+  stage_ = std::make_unique<pipeline::TrackingStage>(
+      rig_, cal_ ? &*cal_ : nullptr, o_.method, o_.localizer,
+      [this](const Joint& j, double t, const JointEstimate& e) { publish(j, t, e); });
+  // Frames go to the stage in time order across units, as replay reads them.
+  std::vector<std::string> units;
+  for (const auto& j : rig_.joints) units.push_back(j.proximal), units.push_back(j.distal);
+  order_ = std::make_unique<pipeline::TimeOrderBuffer>(units, o_.reorder_window_s, kMaxHeld, [this](const UnitFrame& f) {
+    stage_->feed(f);
+  });
+}
+
+void TrackingService::publish(const Joint& j, double t, const JointEstimate& e) {
+  // The proximal frame this estimate belongs to; it and the frames before
+  // it are done with.
+  auto& q = in_flight_[j.proximal];
+  const auto at = q.find(t);
+  const dds::Count seq = at == q.end() ? 0 : at->second;
+  q.erase(q.begin(), q.upper_bound(t));
+  msg::JointAngles m = dds::joint_angles_msg(j, t, e, session_[j.proximal], seq);
+  if (angles_out_.write(m))
+    ++c_.published;
+  else
+    ++c_.lost_after["unsent"];
+  for (auto& p : dds::magnet_pose_msgs(rig_, j, t, e))
+    if (!poses_out_.write(p)) ++unsent_poses_;
+}
+
+void TrackingService::handle(const msg::UnitFrame& m) {
+  try {
+    UnitFrame f = dds::accept_frame(m, rig_, gaps_, dds::kCalibratedTopic);
+    // A new session of a unit (its source restarted): its frame times start
+    // afresh, so what waits is solved and the order starts anew.
+    auto [it, fresh] = session_.try_emplace(f.unit, m.session());
+    if (!fresh && it->second != m.session()) {
+      drain();
+      order_->restart();
+      in_flight_[f.unit].clear();
+      it->second = m.session();
+    }
+    auto& q = in_flight_[f.unit];
+    q[f.t_s] = m.seq();
+    if (q.size() > kMaxHeld + 2) q.erase(q.begin());
+    c_.stream_stamp_ns = std::max(c_.stream_stamp_ns, m.stamp_ns());
+    order_->push(std::move(f));
+  } catch (const Error& e) {
+    c_.refuse("magdot-tracking", e.key(), e.what());
+  }
+}
+
+void TrackingService::drain() {
+  if (!order_) return;
+  order_->flush();
+  stage_->finish();
+}
+
+void TrackingService::sync() {
+  c_.lost_before["gap"] = gaps_.missing();
+  c_.lost_before["middleware"] = static_cast<dds::Count>(in_.lost());
+  c_.lost_before["rejected"] = static_cast<dds::Count>(in_.rejected());
+  c_.dropped_by["overflow"] = static_cast<dds::Count>(in_.overflowed());
+  c_.received = static_cast<dds::Count>(in_.popped()) + c_.dropped_by["overflow"] + c_.dropped_by["at stop"];
+  c_.sessions = gaps_.sessions();
+  if (!stage_) return;
+  const auto& k = stage_->counts();
+  c_.consumed = static_cast<dds::Count>(k.frames - k.proximal);
+  c_.lost_after["unpaired"] = static_cast<dds::Count>(k.unpaired);
+  c_.lost_after["unsolved"] = static_cast<dds::Count>(k.unsolved);
+}
+
+void TrackingService::step(std::chrono::milliseconds timeout) {
+  if (!stage_) {
+    if (const auto d = cal_in_.pop(timeout)) take_calibration(*d);
+    sync();
+    status_.tick(c_);
+    return;
+  }
+  const auto m = in_.pop(timeout);
+  if (m) {
+    last_frame_ = std::chrono::steady_clock::now();
+    idle_ = false;
+    handle(*m);
+  } else if (!idle_ && std::chrono::steady_clock::now() - last_frame_ > kIdleFlush) {
+    drain();
+    idle_ = true;
+  }
+  sync();
+  status_.tick(c_);
+}
+
+void TrackingService::stop(std::chrono::milliseconds deadline) {
+  // What a stop leaves in the queue, or before the calibration came.
+  // What a stop left in the queue was received, and is dropped.
+  c_.dropped_by["at stop"] = in_.detach();
+  drain();
+  const auto end = std::chrono::steady_clock::now() + deadline;
+  c_.unacknowledged = static_cast<dds::Count>(angles_out_.close(deadline));
+  poses_out_.close(std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                              end - std::chrono::steady_clock::now())));
+  sync();
+  if (stage_)
+    std::fprintf(stderr, "magdot-tracking: %s, %llu out of time order, %llu came after a later frame of their unit\n",
+                 pipeline::format_counts(stage_->counts()).c_str(), static_cast<unsigned long long>(order_->late()),
+                 gaps_.reordered());
+  if (unsent_poses_ > 0) std::fprintf(stderr, "magdot-tracking: %llu magnet poses not sent\n", unsent_poses_);
+  status_.final(c_);
+}
+
+}  // namespace magdot::tracking
