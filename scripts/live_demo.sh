@@ -31,30 +31,48 @@ echo "== simulate and calibrate $(basename "$scenario")"
 "$magdot" calibrate bias --rig "$rig" --input "$out/bias.csv" --cal "$out/cal.yaml" --out "$out/cal.yaml"
 
 echo "== services on DDS domain $MAGDOT_DOMAIN (speed $speed)"
-pids=()
+pids=() names=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done; }
 trap cleanup EXIT
+start() {  # start NAME LOG COMMAND...: in the background, remembered for the stop
+  local name=$1 log=$2
+  shift 2
+  "$@" 2>"$log" &
+  pids+=($!) names+=("$name")
+}
 # Every stage waits for its readers downstream before it takes input, so
 # nothing is published before someone listens.
 # The recorders stop 3 s after the last sample, or after 10 minutes in all.
-"$magdot" echo magdot/joint_angles --idle 3 --timeout 600 --out "$out/live_angles.csv" 2>"$out/echo_angles.log" &
-echo_angles=$!
-pids+=($echo_angles)
-"$magdot" echo magdot/skeleton --idle 3 --timeout 600 --out "$out/skeleton.csv" 2>"$out/echo_skeleton.log" &
-echo_skeleton=$!
-pids+=($echo_skeleton)
-"$bin/magdot-body-model" --rig "$rig" --wait-subscribers 1 2>"$out/body_model.log" &
-pids+=($!)
-"$bin/magdot-tracking" --rig "$rig" --reorder-window "$window" --wait-subscribers 2 2>"$out/tracking.log" &
-pids+=($!)
-"$bin/magdot-calibration" --rig "$rig" --cal "$out/cal.yaml" --wait-subscribers 1 2>"$out/calibration.log" &
-pids+=($!)
+start echo_angles "$out/echo_angles.log" "$magdot" echo magdot/joint_angles --idle 3 --timeout 600 --out "$out/live_angles.csv"
+start echo_skeleton "$out/echo_skeleton.log" "$magdot" echo magdot/skeleton --idle 3 --timeout 600 --out "$out/skeleton.csv"
+recorders=("${pids[@]}")
+start body_model "$out/body_model.log" "$bin/magdot-body-model" --rig "$rig" --wait-subscribers 1
+start tracking "$out/tracking.log" "$bin/magdot-tracking" --rig "$rig" --reorder-window "$window" --wait-subscribers 2
+start calibration "$out/calibration.log" "$bin/magdot-calibration" --rig "$rig" --cal "$out/cal.yaml" --wait-subscribers 1
+failed=0
 "$bin/magdot-acquisition" --rig "$rig" --input "$out/session.csv" --speed "$speed" --wait-subscribers 1 \
-  2>"$out/acquisition.log"
-wait "$echo_angles" "$echo_skeleton" || true
-cleanup
-for p in "${pids[@]}"; do wait "$p" || true; done
+  2>"$out/acquisition.log" || { echo "acquisition: exit $?"; failed=1; }
+for p in "${recorders[@]}"; do wait "$p" || { echo "a recorder: exit $?"; failed=1; }; done
+
+# The stop: every service must exit 0 within 5 s of its SIGTERM.
+now() { date +%s.%N; }
 trap - EXIT
+for i in "${!pids[@]}"; do kill -TERM "${pids[$i]}" 2>/dev/null || true; done
+t0=$(now)
+for i in "${!pids[@]}"; do
+  p=${pids[$i]} name=${names[$i]}
+  case "$name" in echo_*) continue ;; esac
+  while kill -0 "$p" 2>/dev/null && awk -v a="$(now)" -v b="$t0" 'BEGIN { exit !(a - b < 5) }'; do sleep 0.05; done
+  if kill -0 "$p" 2>/dev/null; then
+    kill -KILL "$p"
+    echo "stopped: $name still running 5 s after SIGTERM: killed"
+    failed=1
+  fi
+  rc=0
+  wait "$p" || rc=$?
+  printf 'stopped: %s exit %d within %.2f s\n' "$name" "$rc" "$(awk -v a="$(now)" -v b="$t0" 'BEGIN { print a - b }')"
+  [ "$rc" = 0 ] || failed=1
+done
 for s in acquisition calibration tracking body_model; do grep "^$s: received=" "$out/$s.log" | tail -n 1; done
 grep -h "samples from" "$out/echo_angles.log" "$out/echo_skeleton.log"
 
@@ -66,7 +84,14 @@ count() {
 # Arrived at SERVICE: what it received, and what it found missing in
 # transit (sequence gaps, samples the middleware lost or rejected).
 arrived() { echo $(( $(count "$1" received) + $(count "$1" lost.gap) + $(count "$1" lost.middleware) + $(count "$1" lost.rejected) )); }
-sent() { echo $(( $(count "$1" published) - $(count "$1" lost.unacknowledged) )); }
+# Sent by SERVICE: what it published and its readers acknowledged; for
+# calibration, which keeps the acquisition's numbers, also what it could
+# not send (the next stage counts those in its gaps).
+sent() {
+  local extra=0
+  [ "$1" = calibration ] && extra=$(count "$1" lost.unsent)
+  echo $(( $(count "$1" published) - $(count "$1" lost.unacknowledged) + extra ))
+}
 unaccounted=0
 printf '%-12s %9s %9s %9s %9s %9s %9s %12s\n' stage received published consumed refused dropped lost unaccounted
 for s in acquisition calibration tracking body_model; do
@@ -97,3 +122,5 @@ echo "== Cramer-Rao bound of this placement"
 echo "== last skeleton ($out/skeleton.csv)"
 last=$(tail -n 1 "$out/skeleton.csv" | cut -d, -f1)
 grep "^$last," "$out/skeleton.csv"
+[ "$unaccounted" = 0 ] || failed=1
+exit "$failed"

@@ -55,7 +55,7 @@ enum class Durability {
 
 // A participant that stops announcing itself for this long is taken for
 // dead and its endpoints unmatched (unless a profile sets other values).
-inline constexpr std::chrono::milliseconds kLeaseDuration{3000};
+inline constexpr std::chrono::milliseconds kLeaseDuration{2000};
 
 // The domain: `--domain` when given, else MAGDOT_DOMAIN, else 0.
 int domain_from_env(int given = -1);

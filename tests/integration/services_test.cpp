@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <map>
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <sstream>
 
 #include <Eigen/Core>
@@ -192,19 +194,39 @@ TEST(Services, LiveSimulationPublishesTheSimulatedSession) {
 }
 
 // The README's live demo (scripts/live_demo.sh): the ten-joint body through
-// all four services, as fast as they take it.
-TEST(Services, LiveDemoCarriesTheBodyToTheSkeleton) {
-  const std::string out = scratch_dir("live_demo");
-  ::setenv("MAGDOT_SPEED", "0", 1);
+// all four services, as fast as they take it and in real time, with two
+// CPU-bound processes beside it on this machine. It must finish within
+// 3 minutes, every service exit 0 within 5 s of its stop (the script
+// checks and fails otherwise), and every frame be accounted for.
+class LiveDemoUnderLoad : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(LiveDemoUnderLoad, CarriesTheBodyToTheSkeletonAndAccountsForEveryFrame) {
+  const std::string speed = GetParam();
+  const std::string out = scratch_dir("live_demo_" + speed);
+  ::setenv("MAGDOT_SPEED", speed.c_str(), 1);
   ::setenv("MAGDOT_OUT", out.c_str(), 1);
   ::setenv("MAGDOT_DOMAIN", domain().c_str(), 1);
   const std::string build = std::filesystem::path(MAGDOT_BIN).parent_path().parent_path().string();
-  const RunResult r = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build}).finish();
+  // The load: two busy loops, stopped by their destructors.
+  Process burn1("/bin/sh", {"-c", "while :; do :; done"}), burn2("/bin/sh", {"-c", "while :; do :; done"});
+  const auto t0 = std::chrono::steady_clock::now();
+  const RunResult r = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build}).finish(false, 180);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  burn1.finish(true);
+  burn2.finish(true);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_LT(took, 180.0);
+  std::printf("live demo at speed %s under load: %.1f s\n", speed.c_str(), took);
+  // Every service stopped with exit 0 within 5 s.
+  for (const char* service : {"body_model", "tracking", "calibration"})
+    EXPECT_NE(r.out.find(std::string("stopped: ") + service + " exit 0 within"), std::string::npos) << service << r.out;
+  EXPECT_NE(r.out.find("; unaccounted 0\n"), std::string::npos) << r.out;
+
   const std::string dir = out + "/live_body_demo";
   const long frames = count_in(read_file(dir + "/acquisition.log"), "acquisition", "published");
   EXPECT_EQ(frames, 20 * 1001);  // twenty units, 20 s at 50 Hz
-  EXPECT_EQ(count_in(read_file(dir + "/calibration.log"), "calibration", "published"), frames);
+  const std::string cal = read_file(dir + "/calibration.log");
+  EXPECT_EQ(count_in(cal, "calibration", "published"), frames) << cal;
   const std::string trk = read_file(dir + "/tracking.log"), body = read_file(dir + "/body_model.log");
   EXPECT_EQ(count_in(trk, "tracking", "received"), frames) << trk;
   EXPECT_EQ(count_in(trk, "tracking", "dropped"), 0) << trk;
@@ -212,6 +234,7 @@ TEST(Services, LiveDemoCarriesTheBodyToTheSkeleton) {
   EXPECT_EQ(angles, 10 * 1001) << trk;
   EXPECT_EQ(count_in(body, "body_model", "received"), angles) << body;
   EXPECT_EQ(count_in(body, "body_model", "refused"), 0) << body;
+  for (const auto* log : {&cal, &trk, &body}) EXPECT_NE(log->find(" unaccounted=0"), std::string::npos) << *log;
   EXPECT_EQ(static_cast<long>(read_angles(dir + "/live_angles.csv").size()), angles);
   // Every skeleton holds the twelve segments of config/rigs/body.yaml.
   std::map<std::string, int> rows_per_stamp;
@@ -223,6 +246,9 @@ TEST(Services, LiveDemoCarriesTheBodyToTheSkeleton) {
   for (const auto& [stamp, rows] : rows_per_stamp) EXPECT_EQ(rows % 12, 0) << stamp;
   EXPECT_NE(r.out.find("live accuracy"), std::string::npos);
 }
+
+INSTANTIATE_TEST_SUITE_P(Speeds, LiveDemoUnderLoad, ::testing::Values("0", "1"),
+                         [](const auto& info) { return std::string(info.param) == "0" ? "FullSpeed" : "RealTime"; });
 
 TEST(Services, BadInputIsRefusedInOneLine) {
   const Elbow& e = elbow();

@@ -33,11 +33,16 @@ void AcquisitionService::frame(const UnitFrame& f) {
   if (dds::stop_requested()) throw Stopped{};
   ++c_.received;
   wait_until_due(f.t_s);
-  msg::UnitFrame m = dds::raw_frame_msg(f, session_, seq_[f.unit]++, model_);
-  if (out_.write(m))
+  // A frame not sent keeps its number for the next one: downstream counts
+  // no gap for what is counted here.
+  uint64_t& seq = seq_[f.unit];
+  msg::UnitFrame m = dds::raw_frame_msg(f, session_, seq, model_);
+  if (out_.write(m)) {
     ++c_.published;
-  else
+    ++seq;
+  } else {
     ++c_.lost_after["unsent"];
+  }
   c_.stream_stamp_ns = std::max(c_.stream_stamp_ns, m.stamp_ns());
   status_.tick(c_);
 }
