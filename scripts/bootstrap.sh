@@ -27,6 +27,8 @@ packages=(
   libeigen3-dev libceres-dev                  # linear algebra, Levenberg-Marquardt
   libyaml-cpp-dev libcli11-dev                # rig/scenario files, command line
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
+  cyclonedds-dev cyclonedds-tools             # an independent DDS for the interoperability tests
+  fastdds-tools                               # the fastdds tool: Discovery Server (docs/services.md)
 )
 
 missing=()

@@ -10,6 +10,8 @@
 #   MAGDOT_OUT                    output directory (default BUILD/demo)
 #   MAGDOT_SPEED                  1 real time (default), 0 as fast as the services take
 #   MAGDOT_DOMAIN                 DDS domain (default: one picked from the process id)
+#   MAGDOT_EXTRA_READERS          readers of the angles and the skeleton started by the
+#                                 caller, for the services to wait for too (default 0)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build}
@@ -46,8 +48,10 @@ start() {  # start NAME LOG COMMAND...: in the background, remembered for the st
 start echo_angles "$out/echo_angles.log" "$magdot" echo magdot/joint_angles --idle 3 --timeout 600 --out "$out/live_angles.csv"
 start echo_skeleton "$out/echo_skeleton.log" "$magdot" echo magdot/skeleton --idle 3 --timeout 600 --out "$out/skeleton.csv"
 recorders=("${pids[@]}")
-start body_model "$out/body_model.log" "$bin/magdot-body-model" --rig "$rig" --wait-subscribers 1
-start tracking "$out/tracking.log" "$bin/magdot-tracking" --rig "$rig" --reorder-window "$window" --wait-subscribers 2
+extra=${MAGDOT_EXTRA_READERS:-0}
+start body_model "$out/body_model.log" "$bin/magdot-body-model" --rig "$rig" --wait-subscribers $((1 + extra))
+start tracking "$out/tracking.log" "$bin/magdot-tracking" --rig "$rig" --reorder-window "$window" \
+  --wait-subscribers $((2 + extra))
 start calibration "$out/calibration.log" "$bin/magdot-calibration" --rig "$rig" --cal "$out/cal.yaml" --wait-subscribers 1
 failed=0
 "$bin/magdot-acquisition" --rig "$rig" --input "$out/session.csv" --speed "$speed" --wait-subscribers 1 \

@@ -125,6 +125,7 @@ class Writer {
   }
   // No limit: wait for the readers as long as it takes (until a stop).
   void wait_without_limit() { patience_.reset(); }
+  void set_patience(std::chrono::milliseconds p) { patience_ = p; }
   bool write(Sample& s) {
     using RC = eprosima::fastrtps::types::ReturnCode_t;
     const auto give_up = std::chrono::steady_clock::now() + patience_.value_or(std::chrono::milliseconds(0));

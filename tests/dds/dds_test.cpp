@@ -128,13 +128,16 @@ TEST(Dds, CloseCountsWhatNoReaderAcknowledged) {
   f.readings().resize(10);
   ASSERT_TRUE(w.write(f));
   ASSERT_TRUE(w.flush(milliseconds(20000)));  // an answering reader acknowledges
+  // All of this within the stopped reader's lease (kLeaseDuration), after
+  // which it would be taken for dead and unmatched.
   echo.signal(SIGSTOP);
   // The history holds kStreamDepth unacknowledged samples of an instance;
   // beyond that a write waits its patience, then gives the sample up, counted.
+  w.set_patience(milliseconds(300));
   for (int i = 0; i < kStreamDepth; ++i) EXPECT_TRUE(w.write(f)) << i;
   const auto t_write = std::chrono::steady_clock::now();
   EXPECT_FALSE(w.write(f));
-  EXPECT_GE(std::chrono::steady_clock::now() - t_write, kWritePatience);
+  EXPECT_GE(std::chrono::steady_clock::now() - t_write, milliseconds(300));
   EXPECT_EQ(w.unsent(), 1);
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(w.close(milliseconds(300)), kStreamDepth);

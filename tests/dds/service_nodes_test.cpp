@@ -140,7 +140,9 @@ TEST(CalibrationService, RefusesAndCountsEveryBadFrame) {
   uint64_t last_seq = 0;
   while (auto m = calibrated.pop(milliseconds(got < sent_good ? 10000 : 0))) {
     EXPECT_EQ(m->session(), session);
-    if (got > 0) EXPECT_GT(m->seq(), last_seq);
+    if (got > 0) {
+      EXPECT_GT(m->seq(), last_seq);
+    }
     last_seq = m->seq();
     EXPECT_EQ(m->readings().size(), 10u);
     ++got;

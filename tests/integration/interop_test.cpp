@@ -1,0 +1,192 @@
+// Interoperability with an independent DDS implementation: a Cyclone DDS
+// participant (tests/interop/cyclone_peer.c, types from Cyclone's own idlc)
+// reads the live services' joint angles and skeleton, and injects good and
+// bad frames that the services must take, or refuse and count.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "common/results_csv.h"
+#include "support/test_support.h"
+
+namespace magdot::test {
+namespace {
+
+std::string domain() { return std::to_string(20 + ::getpid() % 30); }
+
+struct Elbow {
+  std::string dir, rig, session, cal;
+};
+
+const Elbow& elbow() {
+  static const Elbow e = [] {
+    Elbow x;
+    x.dir = scratch_dir("interop");
+    x.rig = source_path("config/rigs/elbow.yaml");
+    write_file(x.dir + "/s.yaml",
+               "seed: 5\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 6, cycles: 1}}]}\n"
+               "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
+    EXPECT_EQ(run_magdot({"simulate", "--rig", x.rig, "--scenario", x.dir + "/s.yaml", "--out", x.dir}).exit_code, 0);
+    x.session = x.dir + "/session.csv";
+    x.cal = x.dir + "/cal.yaml";
+    EXPECT_EQ(run_magdot({"calibrate", "thermal", "--rig", x.rig, "--input", x.dir + "/thermal.csv", "--out", x.cal}).exit_code, 0);
+    EXPECT_EQ(run_magdot({"calibrate", "bias", "--rig", x.rig, "--input", x.dir + "/bias.csv", "--cal", x.cal, "--out", x.cal}).exit_code, 0);
+    return x;
+  }();
+  return e;
+}
+
+// A count from a service's last line, "<service>: received=N … key=N …".
+long count_in(const std::string& text, const std::string& service, const std::string& what) {
+  const auto at = text.rfind(service + ": received=");
+  if (at == std::string::npos) return -1;
+  const auto line = " " + text.substr(at, text.find('\n', at) - at);
+  const auto w = line.find(" " + what + "=");
+  if (w == std::string::npos) return 0;
+  return std::stol(line.substr(w + what.size() + 2));
+}
+
+void expect_same_angles(const std::string& got_path, const std::string& want_path) {
+  auto got = read_angles(got_path), want = read_angles(want_path);
+  // Readers may take the joints' streams interleaved differently.
+  auto by_time = [](const auto& a, const auto& b) { return std::tie(a.t_s, a.joint) < std::tie(b.t_s, b.joint); };
+  std::sort(got.begin(), got.end(), by_time);
+  std::sort(want.begin(), want.end(), by_time);
+  ASSERT_EQ(got.size(), want.size());
+  ASSERT_GT(want.size(), 100u);
+  double worst = 0;
+  for (size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].joint, want[i].joint) << i;
+    ASSERT_NEAR(got[i].t_s, want[i].t_s, 1e-6) << i;
+    worst = std::max(worst, std::abs(got[i].theta_deg - want[i].theta_deg));
+    ASSERT_EQ(got[i].phi_deg.has_value(), want[i].phi_deg.has_value()) << i;
+    if (want[i].phi_deg) worst = std::max(worst, std::abs(*got[i].phi_deg - *want[i].phi_deg));
+  }
+  // The topics carry readings as float: the angles agree to the CSV's 1e-4°.
+  EXPECT_LE(worst, 2e-4);
+}
+
+class Cyclone : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // Cyclone on this host only: loopback, with its peers found by unicast
+    // (the Fast DDS side keeps to loopback too: support/fastdds_loopback.xml).
+    ::setenv("CYCLONEDDS_URI",
+             "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/>"
+             "</Interfaces></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+             "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
+             "</Discovery></Domain></CycloneDDS>",
+             1);
+    ASSERT_NE(std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"), nullptr) << "run by ctest, with the loopback profile";
+  }
+};
+
+// Joint angles read by Cyclone from the live services equal `magdot replay`.
+TEST_F(Cyclone, ReadsTheLiveJointAnglesAsReplayGivesThem) {
+  const Elbow& e = elbow();
+  const std::string d = domain(), got = e.dir + "/cyclone_angles.csv", want = e.dir + "/replay.csv";
+  ASSERT_EQ(run_magdot({"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", want}).exit_code, 0);
+  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
+  Process peer(MAGDOT_CYCLONE_PEER, {"angles", got, "3", "120"});
+  Process tracking("magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "1", "--reorder-window", "5"});
+  Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--wait-subscribers", "1"});
+  const RunResult acq =
+      Process("magdot-acquisition", {"--rig", e.rig, "--input", e.session, "--speed", "0", "--wait-subscribers", "1"})
+          .finish(false, 120);
+  ASSERT_EQ(acq.exit_code, 0) << acq.err;
+  const RunResult p = peer.finish(false, 150);
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_EQ(tracking.finish(true, 30).exit_code, 0);
+  EXPECT_EQ(calibration.finish(true, 30).exit_code, 0);
+  expect_same_angles(got, want);
+}
+
+// The skeleton and angles of the live body demo, read by Cyclone, equal
+// what the project's own recorders wrote.
+TEST_F(Cyclone, ReadsTheLiveSkeletonAsTheRecorderWritesIt) {
+  const std::string d = domain(), out = scratch_dir("interop_body");
+  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
+  ::setenv("MAGDOT_SPEED", "0", 1);
+  ::setenv("MAGDOT_OUT", out.c_str(), 1);
+  ::setenv("MAGDOT_EXTRA_READERS", "1", 1);  // the services wait for the Cyclone readers too
+  const std::string skeleton = out + "/cyclone_skeleton.csv", angles = out + "/cyclone_angles.csv";
+  Process skel(MAGDOT_CYCLONE_PEER, {"skeleton", skeleton, "4", "170"});
+  Process ang(MAGDOT_CYCLONE_PEER, {"angles", angles, "4", "170"});
+  const std::string build = std::filesystem::path(MAGDOT_BIN).parent_path().parent_path().string();
+  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build}).finish(false, 180);
+  ::unsetenv("MAGDOT_EXTRA_READERS");
+  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
+  ASSERT_EQ(skel.finish(false, 60).exit_code, 0);
+  ASSERT_EQ(ang.finish(false, 60).exit_code, 0);
+  const std::string dir = out + "/live_body_demo";
+  expect_same_angles(angles, dir + "/live_angles.csv");
+  auto rows = [](const std::string& path) {
+    std::vector<std::vector<std::string>> r;
+    std::stringstream ss(read_file(path));
+    std::string line;
+    std::getline(ss, line);
+    while (std::getline(ss, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      r.push_back(f);
+    }
+    return r;
+  };
+  const auto got = rows(skeleton), want = rows(dir + "/skeleton.csv");
+  ASSERT_EQ(got.size(), want.size());
+  ASSERT_GT(want.size(), 12u * 100);
+  for (size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].size(), 10u);
+    EXPECT_EQ(got[i][1], want[i][1]);
+    ASSERT_EQ(got[i][2], want[i][2]) << i;
+    for (int c : {0, 3, 4, 5, 6, 7, 8, 9}) ASSERT_NEAR(std::stod(got[i][c]), std::stod(want[i][c]), 2e-3) << i << "," << c;
+  }
+}
+
+// Frames injected through Cyclone: the bad-frame matrix first, then the
+// recording's frames, then a 10 s flood of a unit no rig has. Calibration
+// refuses and counts each bad one under its field, stays up, and the
+// angles of the good frames are those `magdot replay` gives.
+TEST_F(Cyclone, InjectedBadFramesAreRefusedAndCountedAndTheAnglesStayRight) {
+  const Elbow& e = elbow();
+  const std::string d = domain(), got = e.dir + "/injected_angles.csv", want = e.dir + "/replay_injected.csv";
+  ASSERT_EQ(run_magdot({"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", want}).exit_code, 0);
+  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
+  Process echo("magdot", {"echo", "magdot/joint_angles", "--idle", "3", "--timeout", "170", "--out", got});
+  Process tracking("magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "1", "--reorder-window", "5"});
+  Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--wait-subscribers", "1"});
+  const RunResult inj = Process(MAGDOT_CYCLONE_PEER, {"inject", e.session, "10"}).finish(false, 150);
+  ASSERT_EQ(inj.exit_code, 0) << inj.err;
+  const RunResult ech = echo.finish(false, 180);
+  ASSERT_EQ(ech.exit_code, 0) << ech.err;
+  const RunResult trk = tracking.finish(true, 30), cal = calibration.finish(true, 30);
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+  ASSERT_EQ(trk.exit_code, 0) << trk.err;
+  std::printf("%s%s", inj.out.c_str(), cal.err.substr(cal.err.rfind("calibration: received=")).c_str());
+  // "injected: 8 bad, N frames, M flood"
+  long frames = 0, flood = 0;
+  ASSERT_EQ(std::sscanf(inj.out.c_str(), "injected: 8 bad, %ld frames, %ld flood", &frames, &flood), 2) << inj.out;
+  EXPECT_GT(flood, 1000);
+  EXPECT_EQ(count_in(cal.err, "calibration", "received"), 8 + frames + flood) << cal.err;
+  EXPECT_EQ(count_in(cal.err, "calibration", "published"), frames) << cal.err;
+  EXPECT_EQ(count_in(cal.err, "calibration", "refused.readings"), 3) << cal.err;  // NaN, 1 of 10, none
+  EXPECT_EQ(count_in(cal.err, "calibration", "refused.sensor"), 2) << cal.err;    // out of range, repeated
+  EXPECT_EQ(count_in(cal.err, "calibration", "refused.seq"), 2) << cal.err;       // 1e9 jump, near 2^64
+  EXPECT_EQ(count_in(cal.err, "calibration", "refused.unit"), 1 + flood) << cal.err;
+  EXPECT_EQ(count_in(cal.err, "calibration", "lost"), 0) << cal.err;
+  EXPECT_EQ(count_in(cal.err, "calibration", "unaccounted"), 0) << cal.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "received"), frames) << trk.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "lost"), 0) << trk.err;
+  expect_same_angles(got, want);
+}
+
+}  // namespace
+}  // namespace magdot::test
