@@ -5,6 +5,7 @@
 #   bash scripts/bootstrap.sh          # set up, build, run the main job
 #   bash scripts/bootstrap.sh test     # set up, build, run every test (ctest)
 #   bash scripts/bootstrap.sh build    # set up and build only
+#   bash scripts/bootstrap.sh deps     # install the missing Debian packages only
 #
 # Environment: MAGDOT_JOBS (parallel build jobs, default 2), MAGDOT_BUILD_DIR
 # (default build).
@@ -12,9 +13,9 @@ set -euo pipefail
 
 mode=${1:-run}
 case "$mode" in
-  run|test|build) ;;
-  -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
-  *) echo "bootstrap.sh: unknown mode '$mode' (run, test or build)" >&2; exit 2 ;;
+  run|test|build|deps) ;;
+  -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+  *) echo "bootstrap.sh: unknown mode '$mode' (run, test, build or deps)" >&2; exit 2 ;;
 esac
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -45,6 +46,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+
+[ "$mode" = deps ] && exit 0
 
 echo "==> configuring $build (Release)"
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -46,6 +46,8 @@ add_dependencies(dds_test magdot)
 magdot_test(service_nodes_test SOURCES dds/service_nodes_test.cpp
   LIBS magdot_calibration_node magdot_tracking_node magdot_body_model_node magdot_acquisition DDS)
 magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration DDS)
+magdot_test(faults_test SOURCES integration/faults_test.cpp LIBS magdot_dds LABELS integration DDS)
+add_dependencies(faults_test magdot magdot-acquisition magdot-calibration magdot-tracking)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp LIBS magdot_body_model)
 magdot_test(deploy_test SOURCES integration/deploy_test.cpp LIBS magdot_common LABELS integration)

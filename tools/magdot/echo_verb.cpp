@@ -12,6 +12,7 @@
 #include "common/results_csv.h"
 #include "dds/convert.h"
 #include "dds/node.h"
+#include "dds/status.h"
 #include "pipeline/time_order.h"
 #include "magdot_idl/magdotPubSubTypes.h"
 #include "verbs.h"
@@ -74,10 +75,18 @@ long echo(const EchoOpts& o) {
   const std::string& t = o.topic;
   if (t == dds::kJointAnglesTopic) {
     AnglesCsvWriter out(o.out);
+    // The angles that never came, by their proximal frames' numbers (frames
+    // that gave no angle upstream, or angles lost on the way).
+    dds::SequenceGaps gaps;
     const long n = take<msg::JointAnglesPubSubType>(o, [&](const msg::JointAngles& a) {
+      gaps.feed(a.joint().to_string(), a.session(), a.seq());
       out.row(dds::to_seconds(a.stamp_ns()), a.joint().to_string(), a.dof(), a.theta_deg(), a.phi_deg(), a.sigma_theta_deg(),
               a.sigma_phi_deg(), a.quality(), NAN, NAN);
-    }, [&] { out.close(); });
+    }, [&] {
+      out.close();
+      std::fprintf(stderr, "magdot echo: %llu angles missing by their frames' numbers, %llu sessions\n",
+                   gaps.missing(), gaps.sessions());
+    });
     return n;
   }
   if (t == dds::kRawTopic || t == dds::kCalibratedTopic) {

@@ -1,0 +1,222 @@
+// Faults: a service killed (SIGKILL) mid-stream and restarted a second
+// later, with the elbow replayed in real time. The stage after it counts
+// what was lost while it was down, the output resumes soon after the
+// restart, and every angle that does come equals `magdot replay`'s.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <thread>
+
+#include "common/results_csv.h"
+#include "dds/convert.h"
+#include "dds/node.h"
+#include "magdot_idl/magdotPubSubTypes.h"
+#include "support/test_support.h"
+
+namespace magdot::test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+int domain() { return 180 + static_cast<int>(::getpid() % 40); }
+
+struct Elbow {
+  std::string dir, rig, session, cal, replay;
+};
+
+const Elbow& elbow() {
+  static const Elbow e = [] {
+    Elbow x;
+    x.dir = scratch_dir("faults");
+    x.rig = source_path("config/rigs/elbow.yaml");
+    write_file(x.dir + "/s.yaml",
+               "seed: 9\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 5, cycles: 2}}]}\n"
+               "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
+    EXPECT_EQ(run_magdot({"simulate", "--rig", x.rig, "--scenario", x.dir + "/s.yaml", "--out", x.dir}).exit_code, 0);
+    x.session = x.dir + "/session.csv";
+    x.cal = x.dir + "/cal.yaml";
+    x.replay = x.dir + "/replay.csv";
+    EXPECT_EQ(run_magdot({"calibrate", "thermal", "--rig", x.rig, "--input", x.dir + "/thermal.csv", "--out", x.cal}).exit_code, 0);
+    EXPECT_EQ(run_magdot({"calibrate", "bias", "--rig", x.rig, "--input", x.dir + "/bias.csv", "--cal", x.cal, "--out", x.cal}).exit_code, 0);
+    EXPECT_EQ(run_magdot({"replay", "--rig", x.rig, "--cal", x.cal, "--input", x.session, "--out", x.replay}).exit_code, 0);
+    return x;
+  }();
+  return e;
+}
+
+long count_in(const std::string& text, const std::string& service, const std::string& what) {
+  const auto at = text.rfind(service + ": received=");
+  if (at == std::string::npos) return -1;
+  const auto line = " " + text.substr(at, text.find('\n', at) - at);
+  const auto w = line.find(" " + what + "=");
+  if (w == std::string::npos) return 0;
+  return std::stol(line.substr(w + what.size() + 2));
+}
+
+struct Arrival {
+  Clock::time_point at;
+  msg::JointAngles angles;
+};
+
+// Kills `victim` once `kill_after` angles have arrived, restarts it 1 s
+// later; returns every angle that arrived (the test's own reader), with the
+// programs' last lines.
+struct FaultRun {
+  std::vector<Arrival> arrivals;
+  Clock::time_point restarted;
+  // When the restarted service was discovered: its first magdot/status.
+  std::optional<Clock::time_point> rediscovered;
+  std::string acquisition, calibration, tracking, echo;
+};
+
+// "magdot echo: N angles missing by their frames' numbers, …"
+long echo_missing(const std::string& err) {
+  const auto at = err.find(" angles missing by");
+  if (at == std::string::npos) return -1;
+  const auto start = err.rfind("magdot echo: ", at) + std::string("magdot echo: ").size();
+  return std::stol(err.substr(start, at - start));
+}
+
+FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
+  const Elbow& e = elbow();
+  const std::string d = std::to_string(domain());
+  FaultRun run;
+  dds::Node node("test-faults", domain());
+  dds::Reader<msg::JointAnglesPubSubType> angles(node, dds::kJointAnglesTopic);
+  dds::Reader<msg::StatusPubSubType> status(node, dds::kStatusTopic, dds::Durability::kLatched);
+  auto start = [&](const std::string& service) -> std::unique_ptr<Process> {
+    if (service == "tracking")
+      return std::make_unique<Process>("magdot-tracking", std::vector<std::string>{"--rig", e.rig, "--domain", d,
+                                                                                  "--wait-subscribers", "1"});
+    return std::make_unique<Process>(
+        "magdot-calibration", std::vector<std::string>{"--rig", e.rig, "--cal", e.cal, "--domain", d, "--wait-subscribers", "1"});
+  };
+  Process echo("magdot", {"echo", dds::kJointAnglesTopic, "--domain", d, "--timeout", "120", "--out", "/dev/null"});
+  std::map<std::string, std::unique_ptr<Process>> services;
+  services["tracking"] = start("tracking");
+  services["calibration"] = start("calibration");
+  Process acquisition("magdot-acquisition",
+                      {"--rig", e.rig, "--input", e.session, "--speed", "1", "--domain", d, "--wait-subscribers", "1"});
+  bool killed = false, restarted = false;
+  Clock::time_point killed_at;
+  const auto end = Clock::now() + std::chrono::seconds(60);
+  auto idle_since = Clock::now();
+  while (Clock::now() < end) {
+    if (auto a = angles.pop(milliseconds(50))) {
+      run.arrivals.push_back({Clock::now(), *a});
+      idle_since = Clock::now();
+    }
+    while (auto st = status.pop(milliseconds(0)))
+      if (restarted && !run.rediscovered && st->service() == victim && st->received() == 0)
+        run.rediscovered = Clock::now();
+    if (!killed && run.arrivals.size() >= kill_after) {
+      services[victim]->signal(SIGKILL);
+      services[victim]->finish(false, 10);
+      killed = true;
+      killed_at = Clock::now();
+    }
+    // The restart a second after the kill is the fault's shape, not a wait
+    // for anything.
+    if (killed && !restarted && Clock::now() - killed_at >= std::chrono::seconds(1)) {
+      services[victim] = start(victim);
+      run.restarted = Clock::now();
+      restarted = true;
+    }
+    if (restarted && !run.arrivals.empty() && Clock::now() - idle_since > std::chrono::seconds(3)) break;
+  }
+  const RunResult acq = acquisition.finish(false, 60);
+  EXPECT_EQ(acq.exit_code, 0) << acq.err;
+  run.acquisition = acq.err;
+  const RunResult trk = services["tracking"]->finish(true, 10), cal = services["calibration"]->finish(true, 10);
+  EXPECT_EQ(trk.exit_code, 0) << trk.err;
+  EXPECT_EQ(cal.exit_code, 0) << cal.err;
+  run.tracking = trk.err;
+  run.calibration = cal.err;
+  const RunResult ech = echo.finish(true, 10);
+  EXPECT_EQ(ech.exit_code, 0) << ech.err;
+  run.echo = ech.err;
+  return run;
+}
+
+// What came equals replay at the same stamps; returns how many of replay's
+// angles never came.
+long check_against_replay(const FaultRun& run) {
+  std::map<std::pair<std::string, long long>, double> want;
+  for (const auto& r : read_angles(elbow().replay)) want[{r.joint, dds::to_stamp_ns(r.t_s) / 1000}] = r.theta_deg;
+  long matched = 0;
+  double worst = 0;
+  for (const auto& a : run.arrivals) {
+    const auto it = want.find({a.angles.joint().to_string(), a.angles.stamp_ns() / 1000});
+    if (it == want.end()) continue;
+    ++matched;
+    worst = std::max(worst, std::abs(it->second - a.angles.theta_deg()));
+  }
+  // A restarted tracker starts cold: its first few solves may differ from a
+  // warm one's by more than float rounding, never by more than noise.
+  EXPECT_EQ(matched, static_cast<long>(run.arrivals.size()));
+  EXPECT_LT(worst, 0.5);
+  return static_cast<long>(want.size()) - matched;
+}
+
+// Seconds from the restarted service's discovery to the first angle after it.
+double resume_s(const FaultRun& run) {
+  EXPECT_TRUE(run.rediscovered.has_value());
+  const auto from = run.rediscovered.value_or(run.restarted);
+  for (const auto& a : run.arrivals)
+    if (a.at > from) return std::chrono::duration<double>(a.at - from).count();
+  return 1e9;
+}
+
+double discovery_s(const FaultRun& run) {
+  return std::chrono::duration<double>(run.rediscovered.value_or(run.restarted) - run.restarted).count();
+}
+
+// Calibration killed: tracking counts the frames it never got as gaps in
+// the acquisition's numbers, to the frame.
+TEST(Faults, KilledCalibrationIsCountedByTracking) {
+  const FaultRun run = run_with_fault("calibration", 150);
+  const long published = count_in(run.acquisition, "acquisition", "published");
+  const long received = count_in(run.tracking, "tracking", "received");
+  const long gap = count_in(run.tracking, "tracking", "lost.gap");
+  EXPECT_GT(gap, 0) << run.tracking;
+  EXPECT_EQ(received + gap, published) << run.tracking << run.acquisition;
+  const long missing = check_against_replay(run);
+  // Each frame pair lost is one angle lost: half the frames, ±1 per unit.
+  EXPECT_NEAR(missing, gap / 2, 2) << run.tracking;
+  const double resumed = resume_s(run);
+  std::printf("calibration killed: %ld frames lost, counted by tracking as %ld; discovered %.2f s after the restart, "
+              "output resumed %.2f s after that\n",
+              published - received, gap, discovery_s(run), resumed);
+  EXPECT_LT(resumed, 1.0);
+  EXPECT_EQ(count_in(run.tracking, "tracking", "unaccounted"), 0) << run.tracking;
+}
+
+// Tracking killed: the angles it never made are the replay's angles that
+// did not come; the restarted tracker counts where it joined.
+TEST(Faults, KilledTrackingRejoinsMidStream) {
+  const FaultRun run = run_with_fault("tracking", 150);
+  const long missing = check_against_replay(run);
+  EXPECT_GT(missing, 10);
+  // The recorder after tracking counts them by their frames' numbers, less
+  // the frames that gave no angle in an undisturbed run.
+  EXPECT_NEAR(echo_missing(run.echo) - count_in(run.tracking, "tracking", "lost.unpaired") -
+                  count_in(run.tracking, "tracking", "lost.unsolved"),
+              missing, 2)
+      << run.echo << run.tracking;
+  const double resumed = resume_s(run);
+  std::printf("tracking killed: %ld angles missing, counted by the recorder as %ld; discovered %.2f s after the restart, "
+              "output resumed %.2f s after that\n",
+              missing, echo_missing(run.echo), discovery_s(run), resumed);
+  EXPECT_LT(resumed, 1.0);
+  EXPECT_EQ(count_in(run.tracking, "tracking", "unaccounted"), 0) << run.tracking;
+  EXPECT_EQ(count_in(run.calibration, "calibration", "unaccounted"), 0) << run.calibration;
+}
+
+}  // namespace
+}  // namespace magdot::test
