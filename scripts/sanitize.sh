@@ -9,9 +9,10 @@
 #   bash scripts/sanitize.sh -R 'Dds|Services|Cyclone'
 #
 # Environment: MAGDOT_JOBS (default 2), MAGDOT_SANITIZE_BUILD_DIR
-# (default build-sanitize).
+# (default build-sanitize), MAGDOT_SANITIZE_TARGETS (build only these
+# targets, e.g. "dds_test services_test"; default all).
 set -euo pipefail
-case "${1:-}" in -h|--help) sed -n '2,13p' "$0"; exit 0 ;; esac
+case "${1:-}" in -h|--help) sed -n '2,15p' "$0"; exit 0 ;; esac
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${MAGDOT_SANITIZE_BUILD_DIR:-$root/build-sanitize}
 jobs=${MAGDOT_JOBS:-2}
@@ -36,7 +37,9 @@ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" \
   -DMAGDOT_BUILD_BENCHMARKS=OFF >/dev/null
 echo "==> building with $jobs job(s)"
-cmake --build "$build" -j"$jobs"
+targets=()
+for t in ${MAGDOT_SANITIZE_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$build" -j"$jobs" "${targets[@]}"
 
 # LeakSanitizer: what libfastrtps and libddsc keep in their singletons until
 # the process ends is theirs, not ours (scripts/sanitize.supp names them).

@@ -91,6 +91,19 @@ class SequenceGaps {
 // refused; a refused frame of a known unit still counts as come.
 UnitFrame accept_frame(const msg::UnitFrame& m, const Rig& rig, SequenceGaps& gaps, const std::string& topic);
 
+// Counts a service's input from its reader: what it handed out, what
+// overflowed its queue or was left at the stop, what the middleware
+// reported lost or rejected, and the gaps `gaps` found (under `gap_key`).
+template <typename PubSub>
+void count_input(Counters& c, const Reader<PubSub>& in, const SequenceGaps& gaps, const std::string& gap_key = "gap") {
+  c.lost_before[gap_key] = gaps.missing();
+  c.lost_before["middleware"] = static_cast<Count>(in.lost());
+  c.lost_before["rejected"] = static_cast<Count>(in.rejected());
+  c.dropped_by["overflow"] = static_cast<Count>(in.overflowed());
+  c.received = static_cast<Count>(in.popped()) + c.dropped_by["overflow"] + c.dropped_by["at stop"];
+  c.sessions = gaps.sessions();
+}
+
 class StatusReporter {
  public:
   StatusReporter(Node& node, const std::string& service);

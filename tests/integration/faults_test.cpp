@@ -26,37 +26,13 @@ using std::chrono::milliseconds;
 
 int domain() { return 180 + static_cast<int>(::getpid() % 40); }
 
-struct Elbow {
-  std::string dir, rig, session, cal, replay;
-};
-
-const Elbow& elbow() {
-  static const Elbow e = [] {
-    Elbow x;
-    x.dir = scratch_dir("faults");
-    x.rig = source_path("config/rigs/elbow.yaml");
-    write_file(x.dir + "/s.yaml",
-               "seed: 9\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 5, cycles: 2}}]}\n"
-               "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
-    EXPECT_EQ(run_magdot({"simulate", "--rig", x.rig, "--scenario", x.dir + "/s.yaml", "--out", x.dir}).exit_code, 0);
-    x.session = x.dir + "/session.csv";
-    x.cal = x.dir + "/cal.yaml";
-    x.replay = x.dir + "/replay.csv";
-    EXPECT_EQ(run_magdot({"calibrate", "thermal", "--rig", x.rig, "--input", x.dir + "/thermal.csv", "--out", x.cal}).exit_code, 0);
-    EXPECT_EQ(run_magdot({"calibrate", "bias", "--rig", x.rig, "--input", x.dir + "/bias.csv", "--cal", x.cal, "--out", x.cal}).exit_code, 0);
-    EXPECT_EQ(run_magdot({"replay", "--rig", x.rig, "--cal", x.cal, "--input", x.session, "--out", x.replay}).exit_code, 0);
-    return x;
-  }();
+// A short elbow session, calibrated like the main job, and its replay.
+const CalibratedSession& elbow() {
+  static const CalibratedSession e = simulate_and_calibrate(
+      "faults", "config/rigs/elbow.yaml",
+      "seed: 9\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 5, cycles: 2}}]}\n"
+      "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
   return e;
-}
-
-long count_in(const std::string& text, const std::string& service, const std::string& what) {
-  const auto at = text.rfind(service + ": received=");
-  if (at == std::string::npos) return -1;
-  const auto line = " " + text.substr(at, text.find('\n', at) - at);
-  const auto w = line.find(" " + what + "=");
-  if (w == std::string::npos) return 0;
-  return std::stol(line.substr(w + what.size() + 2));
 }
 
 struct Arrival {
@@ -84,7 +60,7 @@ long echo_missing(const std::string& err) {
 }
 
 FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
-  const Elbow& e = elbow();
+  const CalibratedSession& e = elbow();
   const std::string d = std::to_string(domain());
   FaultRun run;
   dds::Node node("test-faults", domain());

@@ -21,36 +21,13 @@ namespace {
 
 std::string domain() { return std::to_string(20 + ::getpid() % 30); }
 
-struct Elbow {
-  std::string dir, rig, session, cal;
-};
-
-const Elbow& elbow() {
-  static const Elbow e = [] {
-    Elbow x;
-    x.dir = scratch_dir("interop");
-    x.rig = source_path("config/rigs/elbow.yaml");
-    write_file(x.dir + "/s.yaml",
-               "seed: 5\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 6, cycles: 1}}]}\n"
-               "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
-    EXPECT_EQ(run_magdot({"simulate", "--rig", x.rig, "--scenario", x.dir + "/s.yaml", "--out", x.dir}).exit_code, 0);
-    x.session = x.dir + "/session.csv";
-    x.cal = x.dir + "/cal.yaml";
-    EXPECT_EQ(run_magdot({"calibrate", "thermal", "--rig", x.rig, "--input", x.dir + "/thermal.csv", "--out", x.cal}).exit_code, 0);
-    EXPECT_EQ(run_magdot({"calibrate", "bias", "--rig", x.rig, "--input", x.dir + "/bias.csv", "--cal", x.cal, "--out", x.cal}).exit_code, 0);
-    return x;
-  }();
+// A short elbow session, calibrated like the main job, and its replay.
+const CalibratedSession& elbow() {
+  static const CalibratedSession e = simulate_and_calibrate(
+      "interop", "config/rigs/elbow.yaml",
+      "seed: 5\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 6, cycles: 1}}]}\n"
+      "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
   return e;
-}
-
-// A count from a service's last line, "<service>: received=N … key=N …".
-long count_in(const std::string& text, const std::string& service, const std::string& what) {
-  const auto at = text.rfind(service + ": received=");
-  if (at == std::string::npos) return -1;
-  const auto line = " " + text.substr(at, text.find('\n', at) - at);
-  const auto w = line.find(" " + what + "=");
-  if (w == std::string::npos) return 0;
-  return std::stol(line.substr(w + what.size() + 2));
 }
 
 void expect_same_angles(const std::string& got_path, const std::string& want_path) {
@@ -90,9 +67,8 @@ class Cyclone : public ::testing::Test {
 
 // Joint angles read by Cyclone from the live services equal `magdot replay`.
 TEST_F(Cyclone, ReadsTheLiveJointAnglesAsReplayGivesThem) {
-  const Elbow& e = elbow();
-  const std::string d = domain(), got = e.dir + "/cyclone_angles.csv", want = e.dir + "/replay.csv";
-  ASSERT_EQ(run_magdot({"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", want}).exit_code, 0);
+  const CalibratedSession& e = elbow();
+  const std::string d = domain(), got = e.dir + "/cyclone_angles.csv", want = e.replay;
   ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
   Process peer(MAGDOT_CYCLONE_PEER, {"angles", got, "3", "120"});
   Process tracking("magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "1", "--reorder-window", "5"});
@@ -156,9 +132,8 @@ TEST_F(Cyclone, ReadsTheLiveSkeletonAsTheRecorderWritesIt) {
 // refuses and counts each bad one under its field, stays up, and the
 // angles of the good frames are those `magdot replay` gives.
 TEST_F(Cyclone, InjectedBadFramesAreRefusedAndCountedAndTheAnglesStayRight) {
-  const Elbow& e = elbow();
-  const std::string d = domain(), got = e.dir + "/injected_angles.csv", want = e.dir + "/replay_injected.csv";
-  ASSERT_EQ(run_magdot({"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", want}).exit_code, 0);
+  const CalibratedSession& e = elbow();
+  const std::string d = domain(), got = e.dir + "/injected_angles.csv", want = e.replay;
   ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
   Process echo("magdot", {"echo", "magdot/joint_angles", "--idle", "3", "--timeout", "170", "--out", got});
   Process tracking("magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "1", "--reorder-window", "5"});

@@ -25,43 +25,17 @@ namespace {
 // One domain per test process, so concurrent test binaries do not meet.
 std::string domain() { return std::to_string(150 + ::getpid() % 80); }
 
-struct Elbow {
-  std::string dir, rig, session, cal, truth;
-};
-
 // A short elbow session, calibrated like the main job.
-const Elbow& elbow() {
-  static const Elbow e = [] {
-    Elbow x;
-    x.dir = scratch_dir("services");
-    x.rig = source_path("config/rigs/elbow.yaml");
-    write_file(x.dir + "/s.yaml",
-               "seed: 11\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 6, cycles: 2}}]}\n"
-               "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
-    EXPECT_EQ(run_magdot({"simulate", "--rig", x.rig, "--scenario", x.dir + "/s.yaml", "--out", x.dir}).exit_code, 0);
-    x.session = x.dir + "/session.csv";
-    x.truth = x.dir + "/truth.csv";
-    x.cal = x.dir + "/cal.yaml";
-    EXPECT_EQ(run_magdot({"calibrate", "thermal", "--rig", x.rig, "--input", x.dir + "/thermal.csv", "--out", x.cal}).exit_code, 0);
-    EXPECT_EQ(run_magdot({"calibrate", "iron", "--rig", x.rig, "--input", x.dir + "/iron.csv", "--cal", x.cal, "--out", x.cal}).exit_code, 0);
-    EXPECT_EQ(run_magdot({"calibrate", "bias", "--rig", x.rig, "--input", x.dir + "/bias.csv", "--cal", x.cal, "--out", x.cal}).exit_code, 0);
-    return x;
-  }();
+const CalibratedSession& elbow() {
+  static const CalibratedSession e = simulate_and_calibrate(
+      "services", "config/rigs/elbow.yaml",
+      "seed: 11\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 6, cycles: 2}}]}\n"
+      "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
   return e;
 }
 
-// A count from a service's last line, "<service>: received=N published=N …".
-long count_in(const std::string& text, const std::string& service, const std::string& what) {
-  const auto at = text.rfind(service + ": received=");
-  if (at == std::string::npos) return -1;
-  const auto line = " " + text.substr(at, text.find('\n', at) - at);
-  const auto w = line.find(" " + what + "=");
-  if (w == std::string::npos) return -1;
-  return std::stol(line.substr(w + what.size() + 2));
-}
-
 TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
-  const Elbow& e = elbow();
+  const CalibratedSession& e = elbow();
   const std::string live = e.dir + "/live.csv", offline = e.dir + "/offline.csv";
   const RunResult rep = run_magdot({"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", offline});
   ASSERT_EQ(rep.exit_code, 0) << rep.err;
@@ -156,10 +130,10 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
 // The acquisition's live source: the simulator run by the service gives the
 // frames `magdot simulate` writes, to the topic's float precision.
 TEST(Services, LiveSimulationPublishesTheSimulatedSession) {
-  const Elbow& e = elbow();
+  const CalibratedSession& e = elbow();
   const std::string d = domain(), raw = e.dir + "/live_raw.csv";
   Process echo("magdot", {"echo", "magdot/raw", "--domain", d, "--idle", "2", "--timeout", "120", "--out", raw});
-  const RunResult acq = Process("magdot-acquisition", {"--rig", e.rig, "--scenario", e.dir + "/s.yaml", "--speed", "0",
+  const RunResult acq = Process("magdot-acquisition", {"--rig", e.rig, "--scenario", e.scenario, "--speed", "0",
                                                        "--domain", d, "--wait-subscribers", "1"})
                             .finish();
   ASSERT_EQ(acq.exit_code, 0) << acq.err;
@@ -251,7 +225,7 @@ INSTANTIATE_TEST_SUITE_P(Speeds, LiveDemoUnderLoad, ::testing::Values("0", "1"),
                          [](const auto& info) { return std::string(info.param) == "0" ? "FullSpeed" : "RealTime"; });
 
 TEST(Services, BadInputIsRefusedInOneLine) {
-  const Elbow& e = elbow();
+  const CalibratedSession& e = elbow();
   const std::string other = source_path("config/rigs/knee.yaml");
   // A calibration of the elbow's units against the knee rig.
   RunResult r = Process("magdot-calibration", {"--rig", other, "--cal", e.cal, "--domain", domain()}).finish();

@@ -119,4 +119,36 @@ void Process::signal(int sig) {
 
 RunResult run_magdot(const std::vector<std::string>& args) { return Process(MAGDOT_BIN, args).finish(); }
 
+long count_in(const std::string& text, const std::string& service, const std::string& key) {
+  const auto at = text.rfind(service + ": received=");
+  if (at == std::string::npos) return -1;
+  const auto line = " " + text.substr(at, text.find('\n', at) - at);
+  const auto w = line.find(" " + key + "=");
+  if (w == std::string::npos) return 0;
+  return std::stol(line.substr(w + key.size() + 2));
+}
+
+CalibratedSession simulate_and_calibrate(const std::string& name, const std::string& rig_relative,
+                                         const std::string& scenario_yaml) {
+  CalibratedSession x;
+  x.dir = scratch_dir(name);
+  x.rig = source_path(rig_relative);
+  x.scenario = x.dir + "/s.yaml";
+  write_file(x.scenario, scenario_yaml);
+  x.session = x.dir + "/session.csv";
+  x.truth = x.dir + "/truth.csv";
+  x.cal = x.dir + "/cal.yaml";
+  x.replay = x.dir + "/replay.csv";
+  auto run = [](const std::vector<std::string>& args) {
+    const RunResult r = run_magdot(args);
+    if (r.exit_code != 0) throw std::runtime_error("magdot " + args[0] + " failed: " + r.err);
+  };
+  run({"simulate", "--rig", x.rig, "--scenario", x.scenario, "--out", x.dir});
+  run({"calibrate", "thermal", "--rig", x.rig, "--input", x.dir + "/thermal.csv", "--out", x.cal});
+  run({"calibrate", "iron", "--rig", x.rig, "--input", x.dir + "/iron.csv", "--cal", x.cal, "--out", x.cal});
+  run({"calibrate", "bias", "--rig", x.rig, "--input", x.dir + "/bias.csv", "--cal", x.cal, "--out", x.cal});
+  run({"replay", "--rig", x.rig, "--cal", x.cal, "--input", x.session, "--out", x.replay});
+  return x;
+}
+
 }  // namespace magdot::test

@@ -24,6 +24,19 @@ struct RunResult {
 // Runs build/bin/magdot with the given arguments.
 RunResult run_magdot(const std::vector<std::string>& args);
 
+// A count from a service's last line, "<service>: received=N published=N
+// … lost.gap=N … unaccounted=N": -1 when there is no such line, 0 for a key
+// the line leaves out (it names only the reasons that counted something).
+long count_in(const std::string& text, const std::string& service, const std::string& key);
+
+// A session simulated by `magdot simulate` in a scratch directory and
+// calibrated like the main job (thermal, iron, bias), with its replay.
+struct CalibratedSession {
+  std::string dir, rig, scenario, session, truth, cal, replay;
+};
+CalibratedSession simulate_and_calibrate(const std::string& name, const std::string& rig_relative,
+                                         const std::string& scenario_yaml);
+
 // A program of build/bin (a service, the tool) running in the background,
 // its output going to files; for tests that start real processes.
 class Process {

@@ -98,12 +98,7 @@ void BodyModelService::handle(const msg::JointAngles& m) {
 }
 
 void BodyModelService::sync() {
-  c_.lost_before["no angle"] = gaps_.missing();
-  c_.lost_before["middleware"] = static_cast<dds::Count>(in_.lost());
-  c_.lost_before["rejected"] = static_cast<dds::Count>(in_.rejected());
-  c_.dropped_by["overflow"] = static_cast<dds::Count>(in_.overflowed());
-  c_.received = static_cast<dds::Count>(in_.popped()) + c_.dropped_by["overflow"] + c_.dropped_by["at stop"];
-  c_.sessions = gaps_.sessions();
+  dds::count_input(c_, in_, gaps_, "no angle");
 }
 
 void BodyModelService::step(std::chrono::milliseconds timeout) {

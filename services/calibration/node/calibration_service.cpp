@@ -51,12 +51,7 @@ void CalibrationService::handle(const msg::UnitFrame& m) {
 }
 
 void CalibrationService::sync() {
-  c_.lost_before["gap"] = gaps_.missing();
-  c_.lost_before["middleware"] = static_cast<dds::Count>(in_.lost());
-  c_.lost_before["rejected"] = static_cast<dds::Count>(in_.rejected());
-  c_.dropped_by["overflow"] = static_cast<dds::Count>(in_.overflowed());
-  c_.received = static_cast<dds::Count>(in_.popped()) + c_.dropped_by["overflow"] + c_.dropped_by["at stop"];
-  c_.sessions = gaps_.sessions();
+  dds::count_input(c_, in_, gaps_);
 }
 
 void CalibrationService::step(std::chrono::milliseconds timeout) {

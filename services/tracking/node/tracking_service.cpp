@@ -104,12 +104,7 @@ void TrackingService::drain() {
 }
 
 void TrackingService::sync() {
-  c_.lost_before["gap"] = gaps_.missing();
-  c_.lost_before["middleware"] = static_cast<dds::Count>(in_.lost());
-  c_.lost_before["rejected"] = static_cast<dds::Count>(in_.rejected());
-  c_.dropped_by["overflow"] = static_cast<dds::Count>(in_.overflowed());
-  c_.received = static_cast<dds::Count>(in_.popped()) + c_.dropped_by["overflow"] + c_.dropped_by["at stop"];
-  c_.sessions = gaps_.sessions();
+  dds::count_input(c_, in_, gaps_);
   if (!stage_) return;
   const auto& k = stage_->counts();
   c_.consumed = static_cast<dds::Count>(k.frames - k.proximal);
