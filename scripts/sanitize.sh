@@ -44,7 +44,13 @@ cmake --build "$build" -j"$jobs" "${targets[@]}"
 # LeakSanitizer: what libfastrtps and libddsc keep in their singletons until
 # the process ends is theirs, not ours (scripts/sanitize.supp names them).
 export LSAN_OPTIONS="suppressions=$root/scripts/sanitize.supp:print_suppressions=0"
-export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
+# new_delete_type_mismatch=0: libfastrtps 2.9's RTPSReader destructor
+# deletes an object through a pointer of a smaller type (a 64-byte
+# allocation freed as 56 bytes, in ~RTPSReader under delete_datareader), in
+# every process that deletes a reader. ASan cannot suppress this check by
+# library, so it is off for the whole process: a mismatch in our own code
+# would go unseen too (the other checks stay on).
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:new_delete_type_mismatch=0}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 echo "==> running the tests under the sanitizers"
 cd "$build"
