@@ -21,6 +21,15 @@ void stream_limits(fdds::ResourceLimitsQosPolicy& r) {
   r.max_samples = kMaxInstances * kStreamDepth;
 }
 
+// One sample per instance, as many instances as a stream has (the units of
+// magdot/stream_position, the services of magdot/status): Fast DDS's
+// default of 10 instances would make the eleventh wait.
+void latched_limits(fdds::ResourceLimitsQosPolicy& r) {
+  r.max_instances = kMaxInstances;
+  r.max_samples_per_instance = 1;
+  r.max_samples = kMaxInstances;
+}
+
 extern "C" void on_signal(int) { g_stop = true; }
 
 }  // namespace
@@ -130,6 +139,7 @@ fdds::DataWriterQos Node::writer_qos(Durability d) {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
     q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    latched_limits(q.resource_limits());
   }
   return q;
 }
@@ -151,6 +161,7 @@ fdds::DataReaderQos Node::reader_qos(Durability d) {
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     q.history().depth = 1;
     q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    latched_limits(q.resource_limits());
   }
   return q;
 }

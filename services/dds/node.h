@@ -38,6 +38,7 @@ inline constexpr const char* kJointAnglesTopic = "magdot/joint_angles";
 inline constexpr const char* kSkeletonTopic = "magdot/skeleton";
 inline constexpr const char* kCalibrationTopic = "magdot/calibration";
 inline constexpr const char* kStatusTopic = "magdot/status";
+inline constexpr const char* kStreamPositionTopic = "magdot/stream_position";
 
 // A stream writer keeps at most kStreamDepth unacknowledged samples per
 // instance (unit, joint) before write() waits for its readers: more in

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "common/results_csv.h"
@@ -66,19 +67,19 @@ FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
   dds::Node node("test-faults", domain());
   dds::Reader<msg::JointAnglesPubSubType> angles(node, dds::kJointAnglesTopic);
   dds::Reader<msg::StatusPubSubType> status(node, dds::kStatusTopic, dds::Durability::kLatched);
-  auto start = [&](const std::string& service) -> std::unique_ptr<Process> {
-    if (service == "tracking")
-      return std::make_unique<Process>("magdot-tracking", std::vector<std::string>{"--rig", e.rig, "--domain", d,
-                                                                                  "--wait-subscribers", "1"});
-    return std::make_unique<Process>(
-        "magdot-calibration", std::vector<std::string>{"--rig", e.rig, "--cal", e.cal, "--domain", d, "--wait-subscribers", "1"});
+  // Each service as deployed; a restarted acquisition resumes its stream.
+  auto start = [&](const std::string& service, bool restart = false) -> std::unique_ptr<Process> {
+    std::vector<std::string> args{"--rig", e.rig, "--domain", d, "--wait-subscribers", "1"};
+    if (service == "calibration") args.insert(args.end(), {"--cal", e.cal});
+    if (service == "acquisition") args.insert(args.end(), {"--input", e.session, "--speed", "1"});
+    if (service == "acquisition" && restart) args.push_back("--resume");
+    return std::make_unique<Process>("magdot-" + service, args);
   };
   Process echo("magdot", {"echo", dds::kJointAnglesTopic, "--domain", d, "--timeout", "120", "--out", "/dev/null"});
   std::map<std::string, std::unique_ptr<Process>> services;
   services["tracking"] = start("tracking");
   services["calibration"] = start("calibration");
-  Process acquisition("magdot-acquisition",
-                      {"--rig", e.rig, "--input", e.session, "--speed", "1", "--domain", d, "--wait-subscribers", "1"});
+  services["acquisition"] = start("acquisition");
   bool killed = false, restarted = false;
   Clock::time_point killed_at;
   const auto end = Clock::now() + std::chrono::seconds(60);
@@ -100,13 +101,13 @@ FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
     // The restart a second after the kill is the fault's shape, not a wait
     // for anything.
     if (killed && !restarted && Clock::now() - killed_at >= std::chrono::seconds(1)) {
-      services[victim] = start(victim);
+      services[victim] = start(victim, true);
       run.restarted = Clock::now();
       restarted = true;
     }
     if (restarted && !run.arrivals.empty() && Clock::now() - idle_since > std::chrono::seconds(3)) break;
   }
-  const RunResult acq = acquisition.finish(false, 60);
+  const RunResult acq = services["acquisition"]->finish(false, 60);
   EXPECT_EQ(acq.exit_code, 0) << acq.err;
   run.acquisition = acq.err;
   const RunResult trk = services["tracking"]->finish(true, 10), cal = services["calibration"]->finish(true, 10);
@@ -170,6 +171,30 @@ TEST(Faults, KilledCalibrationIsCountedByTracking) {
               "output resumed %.2f s after that\n",
               published - received, gap, discovery_s(run), resumed);
   EXPECT_LT(resumed, 1.0);
+  EXPECT_EQ(count_in(run.tracking, "tracking", "unaccounted"), 0) << run.tracking;
+}
+
+// Acquisition killed: the restarted one continues its stream after the last
+// frames that reached calibration (the same session, the next numbers), so
+// no frame is lost, only late; any gap would be counted by calibration.
+TEST(Faults, KilledAcquisitionContinuesItsStream) {
+  const FaultRun run = run_with_fault("acquisition", 150);
+  EXPECT_NE(run.acquisition.find("continuing session"), std::string::npos) << "[" << run.acquisition << "]";
+  const long missing = check_against_replay(run);
+  const long gap = count_in(run.calibration, "calibration", "lost.gap");
+  // Continued, not replayed from the start: no angle comes twice.
+  std::set<std::pair<std::string, int64_t>> seen;
+  for (const auto& a : run.arrivals) seen.insert({a.angles.joint().to_string(), a.angles.stamp_ns()});
+  EXPECT_EQ(seen.size(), run.arrivals.size());
+  // Each frame pair lost is one angle lost: half the frames, ±1 per unit.
+  EXPECT_NEAR(missing, gap / 2, 2) << run.calibration << run.tracking;
+  EXPECT_LE(missing, 2) << run.calibration << run.tracking;
+  const double resumed = resume_s(run);
+  std::printf("acquisition killed: %ld angles missing, calibration counted %ld frames lost; discovered %.2f s after the "
+              "restart, output resumed %.2f s after that\n",
+              missing, gap, discovery_s(run), resumed);
+  EXPECT_LT(resumed, 1.0);
+  EXPECT_EQ(count_in(run.calibration, "calibration", "unaccounted"), 0) << run.calibration;
   EXPECT_EQ(count_in(run.tracking, "tracking", "unaccounted"), 0) << run.tracking;
 }
 

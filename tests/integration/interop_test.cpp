@@ -72,6 +72,9 @@ TEST_F(Cyclone, ReadsTheLiveJointAnglesAsReplayGivesThem) {
   ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
   Process peer(MAGDOT_CYCLONE_PEER, {"angles", got, "3", "120"});
   Process tracking("magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "1", "--reorder-window", "5"});
+  // Tracking sees the Cyclone reader before that reader has matched it: the
+  // stream starts only once the peer says it has.
+  ASSERT_TRUE(peer.wait_for_output("matched", 60));
   Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--wait-subscribers", "1"});
   const RunResult acq =
       Process("magdot-acquisition", {"--rig", e.rig, "--input", e.session, "--speed", "0", "--wait-subscribers", "1"})

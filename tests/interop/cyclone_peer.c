@@ -3,7 +3,8 @@
  * the project's code. If it reads our topics, any subscriber can; what it
  * injects, the services must take or refuse and count.
  *
- *   cyclone_peer angles OUT.csv IDLE_S TIMEOUT_S     joint angles as CSV (SPEC §4 columns)
+ *   cyclone_peer angles OUT.csv IDLE_S TIMEOUT_S     joint angles as CSV (SPEC §4 columns);
+ *                                                    "matched" on stdout once a writer is
  *   cyclone_peer skeleton OUT.csv IDLE_S TIMEOUT_S   skeleton segments as CSV
  *   cyclone_peer inject SESSION.csv FLOOD_S          the bad-frame matrix, then the
  *                                                    recording's frames, then a flood
@@ -68,8 +69,19 @@ static long listen(dds_entity_t r, double idle_s, double timeout_s, void (*row)(
   const double start = now_s();
   double last = start;
   long n = 0;
+  int matched = 0;
   for (;;) {
     const double t = now_s();
+    if (!matched) {
+      /* Say so once a writer is matched on our side: only then does what it
+         writes reach this reader (a volatile reader takes nothing older). */
+      dds_subscription_matched_status_t st;
+      if (dds_get_subscription_matched_status(r, &st) == DDS_RETCODE_OK && st.current_count > 0) {
+        printf("matched\n");
+        fflush(stdout);
+        matched = 1;
+      }
+    }
     if (t - start > timeout_s || (n > 0 && t - last > idle_s)) break;
     dds_waitset_wait(ws, NULL, 0, DDS_MSECS(50));
     const dds_return_t k = dds_take(r, samples, infos, kBatch, kBatch);

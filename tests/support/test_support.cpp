@@ -113,6 +113,19 @@ RunResult Process::finish(bool terminate, int deadline_s) {
   return result_;
 }
 
+bool Process::wait_for_output(const std::string& text, int deadline_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(deadline_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (read_file(out_path_).find(text) != std::string::npos) return true;
+    siginfo_t info{};
+    // Ended? (Asked without reaping it: finish() collects the result.)
+    if (done_ || (::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid_))
+      return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
 void Process::signal(int sig) {
   if (!done_) ::kill(pid_, sig);
 }

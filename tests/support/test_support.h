@@ -48,6 +48,9 @@ class Process {
   // Waits for it to end (SIGTERM first when `terminate`), at most
   // `deadline_s` seconds before it is killed; returns the result.
   RunResult finish(bool terminate = false, int deadline_s = 600);
+  // Waits until its standard output holds `text` (true), it ends, or
+  // `deadline_s` pass (false).
+  bool wait_for_output(const std::string& text, int deadline_s);
   // Sends `sig` to it while it runs.
   void signal(int sig);
   int pid() const { return pid_; }

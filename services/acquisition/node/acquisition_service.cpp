@@ -1,13 +1,21 @@
 #include "acquisition/node/acquisition_service.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <thread>
 
 #include "dds/convert.h"
 
 namespace magdot::acquisition {
 
-AcquisitionService::AcquisitionService(const Rig& rig, double speed, int domain)
+namespace {
+
+// How long a resuming source waits for the positions of its units.
+constexpr std::chrono::milliseconds kPositionWait{3000};
+
+}  // namespace
+
+AcquisitionService::AcquisitionService(const Rig& rig, double speed, int domain, bool resume)
     : speed_(speed),
       session_(dds::new_session_id()),
       node_("magdot-acquisition", domain),
@@ -15,6 +23,29 @@ AcquisitionService::AcquisitionService(const Rig& rig, double speed, int domain)
       status_(node_, "acquisition") {
   // As fast as the readers take: a full history is their pace, not a loss.
   if (speed_ == 0) out_.wait_without_limit();
+  if (resume) take_positions(rig);
+}
+
+void AcquisitionService::take_positions(const Rig& rig) {
+  dds::Reader<msg::StreamPositionPubSubType> in(node_, dds::kStreamPositionTopic, dds::Durability::kLatched);
+  std::map<std::string, msg::StreamPosition> last;
+  const auto end = std::chrono::steady_clock::now() + kPositionWait;
+  while (last.size() < rig.units.size() && std::chrono::steady_clock::now() < end && !dds::stop_requested())
+    if (auto p = in.pop(std::chrono::milliseconds(50)))
+      if (rig.find_unit(p->unit().to_string())) last[p->unit().to_string()] = *p;
+  if (last.empty()) {
+    std::fprintf(stderr, "magdot-acquisition: no stream position on %s: a new session\n", dds::kStreamPositionTopic);
+    return;
+  }
+  session_ = last.begin()->second.session();
+  for (const auto& [unit, p] : last) {
+    if (p.session() != session_) continue;  // another run's position: that unit starts afresh
+    seq_[unit] = p.seq() + 1;
+    resume_after_[unit] = p.stamp_ns();
+  }
+  std::fprintf(stderr, "magdot-acquisition: continuing session %llu of %zu units after %.3f s\n",
+               static_cast<unsigned long long>(session_), resume_after_.size(),
+               dds::to_seconds(resume_after_.begin()->second));
 }
 
 void AcquisitionService::wait_until_due(double t_s) {
@@ -32,6 +63,11 @@ void AcquisitionService::wait_until_due(double t_s) {
 void AcquisitionService::frame(const UnitFrame& f) {
   if (dds::stop_requested()) throw Stopped{};
   ++c_.received;
+  const auto after = resume_after_.find(f.unit);
+  if (after != resume_after_.end() && dds::to_stamp_ns(f.t_s) <= after->second) {
+    ++c_.consumed;  // arrived before the restart
+    return;
+  }
   wait_until_due(f.t_s);
   // A frame not sent keeps its number for the next one: downstream counts
   // no gap for what is counted here.

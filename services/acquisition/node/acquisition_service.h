@@ -22,7 +22,11 @@ struct Stopped {};
 
 class AcquisitionService : public sim::SimulationSink {
  public:
-  AcquisitionService(const Rig& rig, double speed, int domain);
+  // `resume`: continue the stream of a run that stopped, after the last
+  // frame of each unit that arrived downstream (magdot/stream_position,
+  // which calibration holds): the same session, the next numbers, only the
+  // later frames. Without positions to continue, a new session.
+  AcquisitionService(const Rig& rig, double speed, int domain, bool resume = false);
   dds::Writer<msg::UnitFramePubSubType>& output() { return out_; }
   uint64_t session() const { return session_; }
   // Publishes one frame when it is due; throws Stopped on a signal.
@@ -34,11 +38,13 @@ class AcquisitionService : public sim::SimulationSink {
 
  private:
   void wait_until_due(double t_s);
+  void take_positions(const Rig& rig);
 
   double speed_;
   uint64_t session_;
   dds::Node node_;
   dds::Writer<msg::UnitFramePubSubType> out_;
+  std::map<std::string, int64_t> resume_after_;  // per unit: the last stamp that arrived before a restart
   dds::StatusReporter status_;
   dds::Counters c_;
   std::optional<double> t0_;

@@ -18,11 +18,16 @@ int service_main(int argc, char** argv) {
   dds::ServiceOptions so;
   std::string rig_path, input, scenario;
   double speed = 1.0;
+  bool resume = false;
   app.add_option("--rig", rig_path, "Rig YAML file")->required()->check(CLI::ExistingFile);
   auto* in = app.add_option("--input", input, "Raw recording to publish (session.csv, SPEC §4)");
   app.add_option("--scenario", scenario, "Scenario to simulate live instead (config/scenarios/)")->excludes(in);
   app.add_option("--speed", speed, "Pace: 1 real time, 2 twice as fast, 0 as fast as the readers take (default 1)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--resume", resume,
+               "Continue the stream of a run that stopped (a crash, a restart): the same session, only the frames "
+               "after the last one of each unit that reached calibration (magdot/stream_position); without one, a "
+               "new session");
   dds::add_service_options(app, so);
   return dds::run_service(app, argc, argv, [&] {
     if (input.empty() && scenario.empty()) fail("", 0, "--input", "give a recording (--input) or a scenario (--scenario)");
@@ -32,7 +37,7 @@ int service_main(int argc, char** argv) {
     if (!scenario.empty()) sc = sim::load_scenario(scenario, rig);
     std::optional<RawRecordingReader> reader;
     if (!input.empty()) reader.emplace(input, &rig);
-    acquisition::AcquisitionService service(rig, speed, dds::domain_from_env(so.domain));
+    acquisition::AcquisitionService service(rig, speed, dds::domain_from_env(so.domain), resume);
     dds::wait_for_subscribers(service.output(), so, dds::kRawTopic);
     bool signalled = false;
     try {

@@ -25,6 +25,7 @@ CalibrationService::CalibrationService(const Rig& rig, const std::string& cal_pa
       status_(node_, "calibration"),
       doc_out_(node_, dds::kCalibrationTopic, dds::Durability::kLatched),
       out_(node_, dds::kCalibratedTopic),
+      position_out_(node_, dds::kStreamPositionTopic, dds::Durability::kLatched),
       in_(node_, dds::kRawTopic) {
   msg::CalibrationDoc doc;
   doc.rig(dds::rig_name(rig));
@@ -38,6 +39,12 @@ CalibrationService::CalibrationService(const Rig& rig, const std::string& cal_pa
 void CalibrationService::handle(const msg::UnitFrame& m) {
   try {
     UnitFrame f = dds::accept_frame(m, rig_, gaps_, dds::kRawTopic);
+    msg::StreamPosition p;
+    p.unit(m.unit());
+    p.session(m.session());
+    p.seq(m.seq());
+    p.stamp_ns(m.stamp_ns());
+    position_out_.write(p);
     corrector_.apply(f);
     c_.stream_stamp_ns = std::max(c_.stream_stamp_ns, m.stamp_ns());
     msg::UnitFrame o = dds::calibrated_frame_msg(f, m.session(), m.seq());

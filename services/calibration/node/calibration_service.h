@@ -1,8 +1,8 @@
 #pragma once
 // The calibration service's logic over DDS: magdot/raw in, the calibration
 // file's corrections (the FrameCorrector `magdot replay` uses), magdot/
-// calibrated out, and the calibration in force latched on
-// magdot/calibration. main.cpp parses the options and runs it.
+// calibrated out, the calibration in force latched on magdot/calibration,
+// and the stream's position latched on magdot/stream_position. main.cpp parses the options and runs it.
 #include <optional>
 #include <string>
 
@@ -35,6 +35,9 @@ class CalibrationService : public dds::ServiceNode {
   dds::StatusReporter status_;
   dds::Writer<msg::CalibrationDocPubSubType> doc_out_;
   dds::Writer<msg::UnitFramePubSubType> out_;
+  // The last frame of each unit that arrived: where a restarted source
+  // continues (magdot/stream_position).
+  dds::Writer<msg::StreamPositionPubSubType> position_out_;
   dds::Reader<msg::UnitFramePubSubType> in_;
   dds::Counters c_;
   dds::SequenceGaps gaps_;
