@@ -23,10 +23,7 @@ std::string domain() { return std::to_string(20 + ::getpid() % 30); }
 
 // A short elbow session, calibrated like the main job, and its replay.
 const CalibratedSession& elbow() {
-  static const CalibratedSession e = simulate_and_calibrate(
-      "interop", "config/rigs/elbow.yaml",
-      "seed: 5\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 6, cycles: 1}}]}\n"
-      "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
+  static const CalibratedSession e = elbow_sweep("interop", 5, 6, 1);
   return e;
 }
 

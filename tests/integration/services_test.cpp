@@ -27,10 +27,7 @@ std::string domain() { return std::to_string(150 + ::getpid() % 80); }
 
 // A short elbow session, calibrated like the main job.
 const CalibratedSession& elbow() {
-  static const CalibratedSession e = simulate_and_calibrate(
-      "services", "config/rigs/elbow.yaml",
-      "seed: 11\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 6, cycles: 2}}]}\n"
-      "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
+  static const CalibratedSession e = elbow_sweep("services", 11, 6, 2);
   return e;
 }
 

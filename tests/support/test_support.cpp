@@ -164,4 +164,11 @@ CalibratedSession simulate_and_calibrate(const std::string& name, const std::str
   return x;
 }
 
+CalibratedSession elbow_sweep(const std::string& name, int seed, double period_s, int cycles) {
+  std::ostringstream y;
+  y << "seed: " << seed << "\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: " << period_s
+    << ", cycles: " << cycles << "}}]}\ncalibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n";
+  return simulate_and_calibrate(name, "config/rigs/elbow.yaml", y.str());
+}
+
 }  // namespace magdot::test

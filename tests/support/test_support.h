@@ -36,6 +36,9 @@ struct CalibratedSession {
 };
 CalibratedSession simulate_and_calibrate(const std::string& name, const std::string& rig_relative,
                                          const std::string& scenario_yaml);
+// The elbow of config/rigs/elbow.yaml swept 0-120° at 50 Hz, `cycles` times
+// over `period_s`, with the calibration recordings the main job uses.
+CalibratedSession elbow_sweep(const std::string& name, int seed, double period_s, int cycles);
 
 // A program of build/bin (a service, the tool) running in the background,
 // its output going to files; for tests that start real processes.
