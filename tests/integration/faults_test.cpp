@@ -78,6 +78,7 @@ FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
   services["calibration"] = start("calibration");
   services["acquisition"] = start("acquisition");
   bool killed = false, restarted = false;
+  unsigned long long last_received = 0;
   Clock::time_point killed_at;
   const auto end = Clock::now() + std::chrono::seconds(60);
   auto idle_since = Clock::now();
@@ -86,9 +87,14 @@ FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
       run.arrivals.push_back({Clock::now(), *a});
       idle_since = Clock::now();
     }
-    while (auto st = status.pop(milliseconds(0)))
-      if (restarted && !run.rediscovered && st->service() == victim && st->received() == 0)
+    // The restarted service's first status: counts that start again below
+    // the dead one's (a late reader sees only the newest latched sample).
+    while (auto st = status.pop(milliseconds(0))) {
+      if (st->service() != victim) continue;
+      if (!killed) last_received = st->received();
+      if (restarted && !run.rediscovered && st->received() < std::max(last_received, 1ull))
         run.rediscovered = Clock::now();
+    }
     if (!killed && run.arrivals.size() >= kill_after) {
       services[victim]->signal(SIGKILL);
       services[victim]->finish(false, 10);

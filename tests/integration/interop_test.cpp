@@ -103,20 +103,7 @@ TEST_F(Cyclone, ReadsTheLiveSkeletonAsTheRecorderWritesIt) {
   ASSERT_EQ(ang.finish(false, 60).exit_code, 0);
   const std::string dir = out + "/live_body_demo";
   expect_same_angles(angles, dir + "/live_angles.csv");
-  auto rows = [](const std::string& path) {
-    std::vector<std::vector<std::string>> r;
-    std::stringstream ss(read_file(path));
-    std::string line;
-    std::getline(ss, line);
-    while (std::getline(ss, line)) {
-      std::vector<std::string> f;
-      std::stringstream ls(line);
-      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
-      r.push_back(f);
-    }
-    return r;
-  };
-  const auto got = rows(skeleton), want = rows(dir + "/skeleton.csv");
+  const auto got = csv_rows(skeleton), want = csv_rows(dir + "/skeleton.csv");
   ASSERT_EQ(got.size(), want.size());
   ASSERT_GT(want.size(), 12u * 100);
   for (size_t i = 0; i < got.size(); ++i) {

@@ -135,24 +135,11 @@ TEST(Services, LiveSimulationPublishesTheSimulatedSession) {
                             .finish();
   ASSERT_EQ(acq.exit_code, 0) << acq.err;
   ASSERT_EQ(echo.finish().exit_code, 0);
-  auto rows = [](const std::string& path) {
-    std::vector<std::vector<std::string>> r;
-    std::stringstream ss(read_file(path));
-    std::string line;
-    std::getline(ss, line);
-    while (std::getline(ss, line)) {
-      std::vector<std::string> f;
-      std::stringstream ls(line);
-      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
-      r.push_back(f);
-    }
-    return r;
-  };
   // The recorder merges the units' streams back into time order: the file
   // is a raw recording the tools read, row for row the simulated session.
   const RunResult info = run_magdot({"recording", "info", raw});
   ASSERT_EQ(info.exit_code, 0) << info.err;
-  const auto a = rows(raw), b = rows(e.session);
+  const auto a = csv_rows(raw), b = csv_rows(e.session);
   ASSERT_EQ(a.size(), b.size());
   double worst = 0;
   for (size_t i = 0; i < a.size(); ++i) {

@@ -47,6 +47,20 @@ std::string read_file(const std::string& path) {
   return ss.str();
 }
 
+std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream ss(read_file(path));
+  std::string line;
+  std::getline(ss, line);
+  while (std::getline(ss, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ls(line);
+    for (std::string f; std::getline(ls, f, ',');) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
 std::string source_path(const std::string& relative) {
   return std::string(MAGDOT_SOURCE_DIR) + "/" + relative;
 }
@@ -69,6 +83,8 @@ Process::Process(const std::string& program, const std::vector<std::string>& arg
                         : program;
   pid_ = ::fork();
   if (pid_ == 0) {
+    // A process group of its own: a deadline kills it with all it started.
+    ::setpgid(0, 0);
     std::vector<char*> argv;
     argv.push_back(bin.data());
     std::vector<std::string> copy = args;
@@ -99,7 +115,7 @@ RunResult Process::finish(bool terminate, int deadline_s) {
   bool killed = false;
   while (::wait4(pid_, &status, WNOHANG, &usage) == 0) {
     if (!killed && std::chrono::steady_clock::now() > end) {
-      ::kill(pid_, SIGKILL);
+      ::kill(-pid_, SIGKILL);
       killed = true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

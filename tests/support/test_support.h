@@ -10,6 +10,8 @@ namespace magdot::test {
 std::string scratch_dir(const std::string& name);
 void write_file(const std::string& path, const std::string& text);
 std::string read_file(const std::string& path);
+// A CSV file's data rows (after its header), each split at its commas.
+std::vector<std::vector<std::string>> csv_rows(const std::string& path);
 std::string source_path(const std::string& relative);
 
 // The message of the magdot::Error that `f` throws, or "(no error)".
