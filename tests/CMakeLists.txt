@@ -49,7 +49,7 @@ magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_comm
 magdot_test(faults_test SOURCES integration/faults_test.cpp LIBS magdot_dds LABELS integration DDS)
 add_dependencies(faults_test magdot magdot-acquisition magdot-calibration magdot-tracking)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
-magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp LIBS magdot_body_model)
+magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp body_model/cadence_test.cpp LIBS magdot_body_model)
 magdot_test(deploy_test SOURCES integration/deploy_test.cpp LIBS magdot_common LABELS integration)
 
 # The independent DDS participant of the interoperability tests: Cyclone

@@ -1,5 +1,5 @@
 # Body model: the skeleton (every segment's pose) from the joints' angles.
-add_library(magdot_body_model STATIC skeleton.cpp)
+add_library(magdot_body_model STATIC skeleton.cpp cadence.cpp)
 target_link_libraries(magdot_body_model PUBLIC magdot_common)
 
 # The service over DDS (node/), a thin main over it.

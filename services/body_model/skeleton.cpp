@@ -10,7 +10,7 @@ Skeleton::Skeleton(const Rig& rig, std::map<std::string, JointGeometry> geometry
     : rig_(rig), body_(build_body(rig, geometry)) {
   for (const auto& j : rig.joints) {
     joint_ids_.push_back(j.id);
-    readings_[j.id] = std::nullopt;
+    readings_[j.id];
   }
 }
 
@@ -20,17 +20,17 @@ bool Skeleton::update(const std::string& joint, const JointReading& r) {
   const Joint& j = *rig_.find_joint(joint);
   if (!std::isfinite(r.angles.theta_deg) || (j.dof == 2 && !std::isfinite(r.angles.phi_deg)) || !std::isfinite(r.t_s))
     fail(rig_.source, 0, "joint", "joint '" + joint + "': angles or time not finite");
-  if (it->second && it->second->t_s > r.t_s) return false;
+  auto& h = it->second;
+  if (!h.empty() && h.back().t_s > r.t_s) return false;
   JointReading v = r;
   if (j.dof == 1) v.angles.phi_deg = 0.0;
-  it->second = v;
+  h.push_back(v);
+  if (h.size() > kHistory) h.pop_front();
   latest_ = latest_ ? std::max(*latest_, r.t_s) : r.t_s;
   return true;
 }
 
-std::vector<SegmentPose> Skeleton::segments() const {
-  std::map<std::string, JointState> states;
-  for (const auto& [id, r] : readings_) states[id] = r ? r->angles : JointState{};
+std::vector<SegmentPose> Skeleton::pose(const std::map<std::string, JointState>& states) const {
   std::map<std::string, Pose> poses;
   body_.unit_poses(rig_, Pose{}, states, {}, &poses);
   std::vector<SegmentPose> out;
@@ -38,20 +38,44 @@ std::vector<SegmentPose> Skeleton::segments() const {
   return out;
 }
 
-const std::optional<JointReading>& Skeleton::reading(const std::string& joint) const {
+std::vector<SegmentPose> Skeleton::segments() const {
+  std::map<std::string, JointState> states;
+  for (const auto& id : joint_ids_) {
+    const JointReading* r = reading(id);
+    states[id] = r ? r->angles : JointState{};
+  }
+  return pose(states);
+}
+
+std::vector<SegmentPose> Skeleton::segments_at(double t_s) const {
+  std::map<std::string, JointState> states;
+  for (const auto& id : joint_ids_) {
+    const JointReading* r = reading_at(id, t_s);
+    states[id] = r ? r->angles : JointState{};
+  }
+  return pose(states);
+}
+
+const std::deque<JointReading>& Skeleton::history(const std::string& joint) const {
   const auto it = readings_.find(joint);
   if (it == readings_.end()) fail(rig_.source, 0, "joint", "unknown joint '" + joint + "'");
   return it->second;
 }
 
-size_t Skeleton::updated_since(double t_s) const {
-  size_t n = 0;
-  for (const auto& [id, r] : readings_) n += r && r->t_s > t_s;
-  return n;
+const JointReading* Skeleton::reading(const std::string& joint) const {
+  const auto& h = history(joint);
+  return h.empty() ? nullptr : &h.back();
+}
+
+const JointReading* Skeleton::reading_at(const std::string& joint, double t_s) const {
+  const JointReading* best = nullptr;
+  for (const auto& r : history(joint))
+    if (!best || std::abs(r.t_s - t_s) < std::abs(best->t_s - t_s)) best = &r;
+  return best;
 }
 
 void Skeleton::restart() {
-  for (auto& [joint, r] : readings_) r.reset();
+  for (auto& [joint, h] : readings_) h.clear();
   latest_.reset();
 }
 

@@ -3,6 +3,8 @@
 // the body tree of the rig (`body:` key) and the same kinematics that move
 // the simulator's units, so a skeleton drawn from the measured angles sits
 // where the simulated body was.
+#include <cstdint>
+#include <deque>
 #include <map>
 #include <optional>
 #include <string>
@@ -19,6 +21,7 @@ struct JointReading {
   JointState angles;
   double sigma_theta_deg = 0.0, sigma_phi_deg = 0.0;
   unsigned long quality = 0;
+  uint64_t session = 0, seq = 0;  // the proximal unit's frame it comes from
 };
 
 struct SegmentPose {
@@ -32,6 +35,10 @@ class Skeleton {
   Skeleton(const Rig& rig, std::map<std::string, JointGeometry> geometry);
   explicit Skeleton(const Rig& rig) : Skeleton(rig, default_geometry(rig)) {}
 
+  // Readings held per joint, the newest last: enough for a skeleton at a
+  // time the slowest joint has only just reached.
+  static constexpr size_t kHistory = 64;
+
   // Takes the reading unless the joint already holds a newer one (then
   // false: a reading that came late). Throws Error when the rig has no such
   // joint, or the angles or time are not finite.
@@ -39,20 +46,27 @@ class Skeleton {
   // Forgets every reading: the source started a new session, whose times
   // need not follow the old ones.
   void restart();
-  // Every segment, parents first; a joint without a reading holds its zero pose.
+  // Every segment, parents first, from each joint's newest reading, or
+  // from its reading nearest `t_s`; a joint without a reading holds its
+  // zero pose.
   std::vector<SegmentPose> segments() const;
-  const std::optional<JointReading>& reading(const std::string& joint) const;
+  std::vector<SegmentPose> segments_at(double t_s) const;
+  // The joint's newest reading, or the one nearest `t_s` (the earlier of
+  // two as near); nullptr before its first.
+  const JointReading* reading(const std::string& joint) const;
+  const JointReading* reading_at(const std::string& joint, double t_s) const;
   const std::vector<std::string>& joints() const { return joint_ids_; }
   // The newest reading's time, or nullopt before the first.
   std::optional<double> latest_t() const { return latest_; }
-  // How many joints have a reading newer than `t_s`.
-  size_t updated_since(double t_s) const;
 
  private:
   const Rig& rig_;
   Body body_;
   std::vector<std::string> joint_ids_;
-  std::map<std::string, std::optional<JointReading>> readings_;
+  const std::deque<JointReading>& history(const std::string& joint) const;
+  std::vector<SegmentPose> pose(const std::map<std::string, JointState>& states) const;
+
+  std::map<std::string, std::deque<JointReading>> readings_;
   std::optional<double> latest_;
 };
 

@@ -1,6 +1,7 @@
 // The body model poses the shipped ten-joint body from joint angles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "body_model/skeleton.h"
@@ -52,13 +53,30 @@ TEST(Skeleton, TheElbowTurnsTheForearmByItsAngleAndKeepsTheBones) {
     // The other arm stays at rest.
     EXPECT_NEAR((p.at("hand_r").t - rest.at("hand_r").t).norm(), 0, 1e-9);
   }
-  EXPECT_EQ(s.updated_since(100.0), 1u);
   EXPECT_DOUBLE_EQ(*s.latest_t(), 135.0);
   // A reading that came late does not turn the forearm back.
   JointReading late;
   late.t_s = 50;
   EXPECT_FALSE(s.update("elbow_l", late));
   EXPECT_DOUBLE_EQ(s.reading("elbow_l")->angles.theta_deg, 135.0);
+}
+
+TEST(Skeleton, AtAGivenTimeEachJointShowsItsNearestReading) {
+  Skeleton s(body_rig());
+  for (double t : {1.0, 2.0, 3.0}) {
+    JointReading r;
+    r.t_s = t;
+    r.angles.theta_deg = 10 * t;
+    s.update("elbow_l", r);
+  }
+  EXPECT_DOUBLE_EQ(s.reading_at("elbow_l", 2.2)->angles.theta_deg, 20.0);
+  EXPECT_DOUBLE_EQ(s.reading_at("elbow_l", 2.5)->angles.theta_deg, 20.0);  // the earlier of two as near
+  EXPECT_DOUBLE_EQ(s.reading_at("elbow_l", 9.0)->angles.theta_deg, 30.0);
+  EXPECT_EQ(s.reading_at("elbow_r", 2.0), nullptr);
+  const auto p = s.segments_at(1.0);
+  const auto& arm = *std::find_if(p.begin(), p.end(), [](const SegmentPose& x) { return x.segment == "forearm_l"; });
+  const auto& upper = *std::find_if(p.begin(), p.end(), [](const SegmentPose& x) { return x.segment == "upper_arm_l"; });
+  EXPECT_NEAR(angle_deg(upper.world.R.transpose() * arm.world.R), 10.0, 1e-6);
 }
 
 TEST(Skeleton, ABallJointTurnsTheLimbByTheta) {

@@ -125,14 +125,22 @@ long echo(const EchoOpts& o) {
   }
   if (t == dds::kSkeletonTopic) {
     CsvWriter out(o.out, {"t_s", "body", "segment", "x_mm", "y_mm", "z_mm", "qw", "qx", "qy", "qz"});
+    // One skeleton per frame of the body's first joint: those that never
+    // came, by the frames' numbers.
+    dds::SequenceGaps gaps;
     const long n = take<msg::SkeletonPubSubType>(o, [&](const msg::Skeleton& s) {
+      gaps.feed(s.body().to_string(), s.session(), s.seq());
       for (const auto& seg : s.segments()) {
         out.num(dds::to_seconds(s.stamp_ns()), 6).str(s.body().to_string()).str(seg.segment().to_string());
         for (double v : seg.position_mm()) out.num(v, 3);
         for (double v : seg.orientation_wxyz()) out.num(v, 6);
         out.end_row();
       }
-    }, [&] { out.close(); });
+    }, [&] {
+      out.close();
+      std::fprintf(stderr, "magdot echo: %llu skeletons missing by their frames' numbers, %llu sessions\n",
+                   gaps.missing(), gaps.sessions());
+    });
     return n;
   }
   if (t == dds::kStatusTopic) {

@@ -22,6 +22,7 @@ BodyModelService::BodyModelService(const Rig& rig, const BodyModelOptions& o, in
     : rig_(rig),
       o_{body_id_for(rig, o.body_id), o.max_wait_s},
       skeleton_(rig),
+      cadence_(skeleton_.joints(), o_.max_wait_s),
       node_("magdot-body-model", domain),
       status_(node_, "body_model"),
       out_(node_, dds::kSkeletonTopic),
@@ -29,12 +30,13 @@ BodyModelService::BodyModelService(const Rig& rig, const BodyModelOptions& o, in
   c_.published_balances = false;  // skeletons, not one per reading: readings end as consumed
 }
 
-void BodyModelService::publish() {
+void BodyModelService::publish(const Beat& b) {
   msg::Skeleton s;
   s.body(o_.body_id);
-  s.seq(seq_++);
-  s.stamp_ns(dds::to_stamp_ns(*skeleton_.latest_t()));
-  for (const auto& p : skeleton_.segments()) {
+  s.session(b.session);
+  s.seq(b.seq);
+  s.stamp_ns(dds::to_stamp_ns(b.t_s));
+  for (const auto& p : skeleton_.segments_at(b.t_s)) {
     msg::SegmentPose m;
     m.segment(p.segment);
     const Eigen::Quaterniond q(p.world.R);
@@ -48,21 +50,21 @@ void BodyModelService::publish() {
     msg::JointAngles a;
     a.joint(id);
     a.dof(static_cast<uint8_t>(j.dof));
-    const auto& r = skeleton_.reading(id);
+    const JointReading* r = skeleton_.reading_at(id, b.t_s);
     a.stamp_ns(r ? dds::to_stamp_ns(r->t_s) : 0);
     a.theta_deg(r ? r->angles.theta_deg : kNaN);
     a.phi_deg(r && j.dof == 2 ? r->angles.phi_deg : kNaN);
     a.sigma_theta_deg(r ? r->sigma_theta_deg : kNaN);
     a.sigma_phi_deg(r && j.dof == 2 ? r->sigma_phi_deg : kNaN);
     a.quality(r ? r->quality : 0);
+    a.session(r ? r->session : 0);
+    a.seq(r ? r->seq : 0);
     s.joints().push_back(a);
   }
   if (out_.write(s))
     ++c_.published;
   else
     ++unsent_;
-  last_t_ = *skeleton_.latest_t();
-  in_round_ = false;
 }
 
 void BodyModelService::handle(const msg::JointAngles& m) {
@@ -76,7 +78,7 @@ void BodyModelService::handle(const msg::JointAngles& m) {
     auto [it, fresh] = session_.try_emplace(joint, m.session());
     if (!fresh && it->second != m.session()) {
       skeleton_.restart();
-      last_t_ = -std::numeric_limits<double>::infinity();
+      cadence_.restart();
       for (auto& [j, s] : session_) s = m.session();
     }
     JointReading r;
@@ -85,13 +87,15 @@ void BodyModelService::handle(const msg::JointAngles& m) {
     r.sigma_theta_deg = m.sigma_theta_deg();
     r.sigma_phi_deg = m.sigma_phi_deg();
     r.quality = m.quality();
+    r.session = m.session();
+    r.seq = m.seq();
     if (!skeleton_.update(joint, r)) {
       ++c_.dropped_by["stale"];  // older than what the joint holds
       return;
     }
     ++c_.consumed;
     c_.stream_stamp_ns = std::max(c_.stream_stamp_ns, m.stamp_ns());
-    if (!in_round_) in_round_ = true, round_start_ = std::chrono::steady_clock::now();
+    cadence_.reading(joint, r.t_s, r.session, r.seq, std::chrono::steady_clock::now());
   } catch (const Error& e) {
     c_.refuse("magdot-body-model", e.key(), e.what());
   }
@@ -102,15 +106,10 @@ void BodyModelService::sync() {
 }
 
 void BodyModelService::step(std::chrono::milliseconds timeout) {
-  // Short waits: a round that waited max_wait must go out without new input.
+  // Short waits: a skeleton that waited max_wait must go out without new input.
   const auto m = in_.pop(std::min(timeout, std::chrono::milliseconds(20)));
   if (m) handle(*m);
-  if (in_round_) {
-    const bool complete = skeleton_.updated_since(last_t_) == skeleton_.joints().size();
-    const bool waited =
-        std::chrono::steady_clock::now() - round_start_ > std::chrono::duration<double>(o_.max_wait_s);
-    if (complete || waited) publish();
-  }
+  while (const auto b = cadence_.due(std::chrono::steady_clock::now())) publish(*b);
   sync();
   status_.tick(c_);
 }

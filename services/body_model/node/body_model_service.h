@@ -1,14 +1,14 @@
 #pragma once
 // The body-model service's logic over DDS: every joint's angles from
-// magdot/joint_angles, the whole body on magdot/skeleton. A skeleton goes
-// out once every joint has a newer reading than the last one, or max_wait
-// after the first newer reading, so one joint gone quiet does not stop the
-// stream. main.cpp parses the options and runs it.
+// magdot/joint_angles, the whole body on magdot/skeleton: one skeleton per
+// frame of the rig's first joint, numbered by that frame (cadence.h), with
+// every joint's reading nearest its time. main.cpp parses the options and
+// runs it.
 #include <chrono>
-#include <limits>
 #include <map>
 #include <string>
 
+#include "body_model/cadence.h"
 #include "body_model/skeleton.h"
 #include "common/rig.h"
 #include "dds/service_loop.h"
@@ -18,7 +18,7 @@ namespace magdot::body_model {
 
 struct BodyModelOptions {
   std::string body_id;      // the body's id on magdot/skeleton (empty: the rig's name)
-  double max_wait_s = 0.1;  // seconds to wait for the other joints once one has a newer reading
+  double max_wait_s = 0.1;  // seconds a skeleton waits for the joints that have not reached its time
 };
 
 class BodyModelService : public dds::ServiceNode {
@@ -32,12 +32,13 @@ class BodyModelService : public dds::ServiceNode {
 
  private:
   void handle(const msg::JointAngles& m);
-  void publish();
+  void publish(const Beat& b);
   void sync();
 
   const Rig& rig_;
   BodyModelOptions o_;
   Skeleton skeleton_;
+  Cadence cadence_;
   dds::Node node_;
   dds::StatusReporter status_;
   dds::Writer<msg::SkeletonPubSubType> out_;
@@ -45,10 +46,7 @@ class BodyModelService : public dds::ServiceNode {
   dds::Counters c_;
   dds::SequenceGaps gaps_;  // per joint: the proximal frames that gave no angle here
   std::map<std::string, dds::Count> session_;
-  double last_t_ = -std::numeric_limits<double>::infinity();
-  bool in_round_ = false;  // a joint has a reading newer than the last skeleton
-  std::chrono::steady_clock::time_point round_start_;
-  dds::Count seq_ = 0, unsent_ = 0;
+  dds::Count unsent_ = 0;
 };
 
 }  // namespace magdot::body_model
