@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include "common/results_csv.h"
+#include "common/rig.h"
 #include "dds/convert.h"
 #include "dds/node.h"
 #include "magdot_idl/magdotPubSubTypes.h"
@@ -33,36 +35,43 @@ const CalibratedSession& elbow() {
   return e;
 }
 
+template <typename Sample>
 struct Arrival {
   Clock::time_point at;
-  msg::JointAngles angles;
+  Sample sample;
 };
 
-// Kills `victim` once `kill_after` angles have arrived, restarts it 1 s
-// later; returns every angle that arrived (the test's own reader), with the
-// programs' last lines.
+// What one run with a fault gave: every output sample that arrived (the
+// test's own reader), and each program's last lines by service ("echo" for
+// the recorder after the last stage).
+template <typename Sample>
 struct FaultRun {
-  std::vector<Arrival> arrivals;
+  std::vector<Arrival<Sample>> arrivals;
   Clock::time_point restarted;
   // When the restarted service was discovered: its first magdot/status.
   std::optional<Clock::time_point> rediscovered;
-  std::string acquisition, calibration, tracking, echo;
+  std::map<std::string, std::string> log;
 };
 
 // "magdot echo: N angles missing by their frames' numbers, …"
-long echo_missing(const std::string& err) {
-  const auto at = err.find(" angles missing by");
+long echo_missing(const std::string& err, const std::string& what) {
+  const auto at = err.find(" " + what + " missing by");
   if (at == std::string::npos) return -1;
   const auto start = err.rfind("magdot echo: ", at) + std::string("magdot echo: ").size();
   return std::stol(err.substr(start, at - start));
 }
 
-FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
-  const CalibratedSession& e = elbow();
+// Runs `stages` (the last first, so that nothing is published before
+// someone listens; the acquisition replays `e` in real time) with a
+// recorder on the last stage's output `topic`. Kills `victim` once
+// `kill_after` outputs have arrived, restarts it 1 s later.
+template <typename PubSub>
+FaultRun<typename PubSub::type> run_with_fault(const CalibratedSession& e, const std::vector<std::string>& stages,
+                                               const std::string& topic, const std::string& victim, size_t kill_after) {
   const std::string d = std::to_string(domain());
-  FaultRun run;
+  FaultRun<typename PubSub::type> run;
   dds::Node node("test-faults", domain());
-  dds::Reader<msg::JointAnglesPubSubType> angles(node, dds::kJointAnglesTopic);
+  dds::Reader<PubSub> output(node, topic);
   dds::Reader<msg::StatusPubSubType> status(node, dds::kStatusTopic, dds::Durability::kLatched);
   // Each service as deployed; a restarted acquisition resumes its stream.
   auto start = [&](const std::string& service, bool restart = false) -> std::unique_ptr<Process> {
@@ -70,20 +79,20 @@ FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
     if (service == "calibration") args.insert(args.end(), {"--cal", e.cal});
     if (service == "acquisition") args.insert(args.end(), {"--input", e.session, "--speed", "1"});
     if (service == "acquisition" && restart) args.push_back("--resume");
-    return std::make_unique<Process>("magdot-" + service, args);
+    std::string program = "magdot-" + service;
+    std::replace(program.begin(), program.end(), '_', '-');
+    return std::make_unique<Process>(program, args);
   };
-  Process echo("magdot", {"echo", dds::kJointAnglesTopic, "--domain", d, "--timeout", "120", "--out", "/dev/null"});
+  Process echo("magdot", {"echo", topic, "--domain", d, "--timeout", "120", "--out", "/dev/null"});
   std::map<std::string, std::unique_ptr<Process>> services;
-  services["tracking"] = start("tracking");
-  services["calibration"] = start("calibration");
-  services["acquisition"] = start("acquisition");
+  for (const auto& s : stages) services[s] = start(s);
   bool killed = false, restarted = false;
   unsigned long long last_received = 0;
   Clock::time_point killed_at;
-  const auto end = Clock::now() + std::chrono::seconds(60);
+  const auto end = Clock::now() + std::chrono::seconds(90);
   auto idle_since = Clock::now();
   while (Clock::now() < end) {
-    if (auto a = angles.pop(milliseconds(50))) {
+    if (auto a = output.pop(milliseconds(50))) {
       run.arrivals.push_back({Clock::now(), *a});
       idle_since = Clock::now();
     }
@@ -110,32 +119,39 @@ FaultRun run_with_fault(const std::string& victim, size_t kill_after) {
     }
     if (restarted && !run.arrivals.empty() && Clock::now() - idle_since > std::chrono::seconds(3)) break;
   }
-  const RunResult acq = services["acquisition"]->finish(false, 60);
-  EXPECT_EQ(acq.exit_code, 0) << acq.err;
-  run.acquisition = acq.err;
-  const RunResult trk = services["tracking"]->finish(true, 10), cal = services["calibration"]->finish(true, 10);
-  EXPECT_EQ(trk.exit_code, 0) << trk.err;
-  EXPECT_EQ(cal.exit_code, 0) << cal.err;
-  run.tracking = trk.err;
-  run.calibration = cal.err;
+  // The acquisition ends at its input's end; the others are stopped.
+  for (auto it = stages.rbegin(); it != stages.rend(); ++it) {
+    const RunResult r = services[*it]->finish(*it != "acquisition", *it == "acquisition" ? 60 : 10);
+    EXPECT_EQ(r.exit_code, 0) << *it << ": " << r.err;
+    run.log[*it] = r.err;
+  }
   const RunResult ech = echo.finish(true, 10);
   EXPECT_EQ(ech.exit_code, 0) << ech.err;
-  run.echo = ech.err;
+  run.log["echo"] = ech.err;
   return run;
+}
+
+const std::vector<std::string> kElbowStages{"tracking", "calibration", "acquisition"};
+const std::vector<std::string> kBodyStages{"body_model", "tracking", "calibration", "acquisition"};
+
+using AngleRun = FaultRun<msg::JointAngles>;
+
+AngleRun elbow_with_fault(const std::string& victim) {
+  return run_with_fault<msg::JointAnglesPubSubType>(elbow(), kElbowStages, dds::kJointAnglesTopic, victim, 150);
 }
 
 // What came equals replay at the same stamps; returns how many of replay's
 // angles never came.
-long check_against_replay(const FaultRun& run) {
+long check_against_replay(const AngleRun& run) {
   std::map<std::pair<std::string, long long>, double> want;
   for (const auto& r : read_angles(elbow().replay)) want[{r.joint, dds::to_stamp_ns(r.t_s) / 1000}] = r.theta_deg;
   long matched = 0;
   double worst = 0;
   for (const auto& a : run.arrivals) {
-    const auto it = want.find({a.angles.joint().to_string(), a.angles.stamp_ns() / 1000});
+    const auto it = want.find({a.sample.joint().to_string(), a.sample.stamp_ns() / 1000});
     if (it == want.end()) continue;
     ++matched;
-    worst = std::max(worst, std::abs(it->second - a.angles.theta_deg()));
+    worst = std::max(worst, std::abs(it->second - a.sample.theta_deg()));
   }
   // A restarted tracker starts cold: its first few solves may differ from a
   // warm one's by more than float rounding, never by more than noise.
@@ -144,8 +160,9 @@ long check_against_replay(const FaultRun& run) {
   return static_cast<long>(want.size()) - matched;
 }
 
-// Seconds from the restarted service's discovery to the first angle after it.
-double resume_s(const FaultRun& run) {
+// Seconds from the restarted service's discovery to the first output after it.
+template <typename Sample>
+double resume_s(const FaultRun<Sample>& run) {
   EXPECT_TRUE(run.rediscovered.has_value());
   const auto from = run.rediscovered.value_or(run.restarted);
   for (const auto& a : run.arrivals)
@@ -153,45 +170,46 @@ double resume_s(const FaultRun& run) {
   return 1e9;
 }
 
-double discovery_s(const FaultRun& run) {
+template <typename Sample>
+double discovery_s(const FaultRun<Sample>& run) {
   return std::chrono::duration<double>(run.rediscovered.value_or(run.restarted) - run.restarted).count();
 }
 
 // Calibration killed: tracking counts the frames it never got as gaps in
 // the acquisition's numbers, to the frame.
 TEST(Faults, KilledCalibrationIsCountedByTracking) {
-  const FaultRun run = run_with_fault("calibration", 150);
-  const long published = count_in(run.acquisition, "acquisition", "published");
-  const long received = count_in(run.tracking, "tracking", "received");
-  const long gap = count_in(run.tracking, "tracking", "lost.gap");
-  EXPECT_GT(gap, 0) << run.tracking;
-  EXPECT_EQ(received + gap, published) << run.tracking << run.acquisition;
+  const AngleRun run = elbow_with_fault("calibration");
+  const long published = count_in(run.log.at("acquisition"), "acquisition", "published");
+  const long received = count_in(run.log.at("tracking"), "tracking", "received");
+  const long gap = count_in(run.log.at("tracking"), "tracking", "lost.gap");
+  EXPECT_GT(gap, 0) << run.log.at("tracking");
+  EXPECT_EQ(received + gap, published) << run.log.at("tracking") << run.log.at("acquisition");
   const long missing = check_against_replay(run);
   // Each frame pair lost is one angle lost: half the frames, ±1 per unit.
-  EXPECT_NEAR(missing, gap / 2, 2) << run.tracking;
+  EXPECT_NEAR(missing, gap / 2, 2) << run.log.at("tracking");
   const double resumed = resume_s(run);
   std::printf("calibration killed: %ld frames lost, counted by tracking as %ld; discovered %.2f s after the restart, "
               "output resumed %.2f s after that\n",
               published - received, gap, discovery_s(run), resumed);
   EXPECT_LT(resumed, 1.0);
-  EXPECT_EQ(count_in(run.tracking, "tracking", "unaccounted"), 0) << run.tracking;
+  EXPECT_EQ(count_in(run.log.at("tracking"), "tracking", "unaccounted"), 0) << run.log.at("tracking");
 }
 
 // Acquisition killed: the restarted one continues its stream after the last
 // frames that reached calibration (the same session, the next numbers), so
 // no frame is lost, only late; any gap would be counted by calibration.
 TEST(Faults, KilledAcquisitionContinuesItsStream) {
-  const FaultRun run = run_with_fault("acquisition", 150);
-  EXPECT_NE(run.acquisition.find("continuing session"), std::string::npos) << "[" << run.acquisition << "]";
+  const AngleRun run = elbow_with_fault("acquisition");
+  EXPECT_NE(run.log.at("acquisition").find("continuing session"), std::string::npos) << "[" << run.log.at("acquisition") << "]";
   const long missing = check_against_replay(run);
-  const long gap = count_in(run.calibration, "calibration", "lost.gap");
+  const long gap = count_in(run.log.at("calibration"), "calibration", "lost.gap");
   // Continued, not replayed from the start: no angle comes twice.
   std::set<std::pair<std::string, int64_t>> seen;
-  for (const auto& a : run.arrivals) seen.insert({a.angles.joint().to_string(), a.angles.stamp_ns()});
+  for (const auto& a : run.arrivals) seen.insert({a.sample.joint().to_string(), a.sample.stamp_ns()});
   EXPECT_EQ(seen.size(), run.arrivals.size());
   // Each frame pair lost is one angle lost: half the frames, ±1 per unit.
-  EXPECT_NEAR(missing, gap / 2, 2) << run.calibration << run.tracking;
-  EXPECT_LE(missing, 2) << run.calibration << run.tracking;
+  EXPECT_NEAR(missing, gap / 2, 2) << run.log.at("calibration") << run.log.at("tracking");
+  EXPECT_LE(missing, 2) << run.log.at("calibration") << run.log.at("tracking");
   const double resumed = resume_s(run);
   std::printf("acquisition killed: %ld angles missing, calibration counted %ld frames lost; discovered %.2f s after the "
               "restart, output resumed %.2f s after that\n",
@@ -200,29 +218,101 @@ TEST(Faults, KilledAcquisitionContinuesItsStream) {
   // stream's position and waits for its reader, and has been measured at
   // 0.49 s and at 1.87 s after its discovery: 2.5 s is what holds today.
   EXPECT_LT(resumed, 2.5);
-  EXPECT_EQ(count_in(run.calibration, "calibration", "unaccounted"), 0) << run.calibration;
-  EXPECT_EQ(count_in(run.tracking, "tracking", "unaccounted"), 0) << run.tracking;
+  EXPECT_EQ(count_in(run.log.at("calibration"), "calibration", "unaccounted"), 0) << run.log.at("calibration");
+  EXPECT_EQ(count_in(run.log.at("tracking"), "tracking", "unaccounted"), 0) << run.log.at("tracking");
 }
 
 // Tracking killed: the angles it never made are the replay's angles that
 // did not come; the restarted tracker counts where it joined.
 TEST(Faults, KilledTrackingRejoinsMidStream) {
-  const FaultRun run = run_with_fault("tracking", 150);
+  const AngleRun run = elbow_with_fault("tracking");
   const long missing = check_against_replay(run);
   EXPECT_GT(missing, 10);
   // The recorder after tracking counts them by their frames' numbers, less
   // the frames that gave no angle in an undisturbed run.
-  EXPECT_NEAR(echo_missing(run.echo) - count_in(run.tracking, "tracking", "lost.unpaired") -
-                  count_in(run.tracking, "tracking", "lost.unsolved"),
+  EXPECT_NEAR(echo_missing(run.log.at("echo"), "angles") - count_in(run.log.at("tracking"), "tracking", "lost.unpaired") -
+                  count_in(run.log.at("tracking"), "tracking", "lost.unsolved"),
               missing, 2)
-      << run.echo << run.tracking;
+      << run.log.at("echo") << run.log.at("tracking");
   const double resumed = resume_s(run);
   std::printf("tracking killed: %ld angles missing, counted by the recorder as %ld; discovered %.2f s after the restart, "
               "output resumed %.2f s after that\n",
-              missing, echo_missing(run.echo), discovery_s(run), resumed);
+              missing, echo_missing(run.log.at("echo"), "angles"), discovery_s(run), resumed);
   EXPECT_LT(resumed, 1.0);
-  EXPECT_EQ(count_in(run.tracking, "tracking", "unaccounted"), 0) << run.tracking;
-  EXPECT_EQ(count_in(run.calibration, "calibration", "unaccounted"), 0) << run.calibration;
+  EXPECT_EQ(count_in(run.log.at("tracking"), "tracking", "unaccounted"), 0) << run.log.at("tracking");
+  EXPECT_EQ(count_in(run.log.at("calibration"), "calibration", "unaccounted"), 0) << run.log.at("calibration");
+}
+
+// The body of the live demo, calibrated, with its replay.
+const CalibratedSession& body() {
+  static const CalibratedSession b =
+      simulate_and_calibrate("faults_body", "config/rigs/body.yaml", read_file(source_path("config/scenarios/body_demo.yaml")));
+  return b;
+}
+
+// Body model killed: one skeleton per frame of the body's first joint, so
+// the recorder after it counts the skeletons it never made by their
+// numbers; each skeleton that came holds every joint at its own time, with
+// the angles `magdot replay` gives there.
+TEST(Faults, KilledBodyModelIsCountedByItsSkeletonsNumbers) {
+  const CalibratedSession& b = body();
+  const auto run = run_with_fault<msg::SkeletonPubSubType>(b, kBodyStages, dds::kSkeletonTopic, "body_model", 300);
+  const std::string pacing = load_rig(b.rig).joints.front().id;
+  std::map<std::pair<std::string, long long>, std::pair<double, double>> want;
+  std::set<long long> pacing_frames;  // µs
+  for (const auto& r : read_angles(b.replay)) {
+    const long long us = dds::to_stamp_ns(r.t_s) / 1000;
+    want[{r.joint, us}] = {r.theta_deg, r.phi_deg.value_or(0.0)};
+    if (r.joint == pacing) pacing_frames.insert(us);
+  }
+  std::set<long long> got;
+  double worst = 0;
+  for (const auto& a : run.arrivals) {
+    const long long us = a.sample.stamp_ns() / 1000;
+    EXPECT_TRUE(pacing_frames.count(us)) << "a skeleton at " << us << " µs, not a frame of " << pacing;
+    EXPECT_TRUE(got.insert(us).second) << "two skeletons at " << us << " µs";
+    ASSERT_EQ(a.sample.joints().size(), 10u);
+    for (const auto& j : a.sample.joints()) {
+      const auto it = want.find({j.joint().to_string(), j.stamp_ns() / 1000});
+      ASSERT_NE(it, want.end()) << j.joint().to_string() << " at " << j.stamp_ns();
+      // Tracking holds the last reorder window's frames until the stream has
+      // been idle for 0.5 s; a skeleton there may go out after max-wait with
+      // some joints' readings a frame earlier.
+      if (us < *pacing_frames.rbegin() - 1000000)
+        EXPECT_EQ(j.stamp_ns() / 1000, us) << j.joint().to_string() << ": not the skeleton's time";
+      worst = std::max(worst, std::abs(it->second.first - j.theta_deg()));
+      if (j.dof() == 2) worst = std::max(worst, std::abs(it->second.second - j.phi_deg()));
+    }
+  }
+  // A restarted tracker's first solves may differ by noise, not more; the
+  // body model only carries the angles.
+  EXPECT_LT(worst, 0.5);
+  ASSERT_FALSE(got.empty());
+  // Within the span the recorder saw: the skeletons an undisturbed run
+  // makes (one per frame with an angle of the pacing joint) that never came,
+  // against the recorder's count by numbers, which also counts the frames
+  // that gave the pacing joint no angle.
+  long missing = 0, no_angle = 0;
+  const long frames = std::lround((*got.rbegin() - *got.begin()) * 50e-6) + 1;  // 50 Hz
+  for (long k = 0; k < frames; ++k) {
+    const long long us = *got.begin() + std::llround(k * 20000.0);
+    const auto near = pacing_frames.lower_bound(us - 100);
+    const bool has_angle = near != pacing_frames.end() && *near <= us + 100;
+    if (!has_angle)
+      ++no_angle;
+    else if (!got.count(*near))
+      ++missing;
+  }
+  const long counted = echo_missing(run.log.at("echo"), "skeletons");
+  EXPECT_GT(missing, 10);
+  EXPECT_NEAR(counted - no_angle, missing, 1) << run.log.at("echo");
+  const double resumed = resume_s(run);
+  std::printf("body model killed: %ld skeletons missing, counted by the recorder as %ld (less %ld frames without an "
+              "angle of %s); discovered %.2f s after the restart, output resumed %.2f s after that\n",
+              missing, counted, no_angle, pacing.c_str(), discovery_s(run), resumed);
+  EXPECT_LT(resumed, 1.0);
+  for (const char* s : {"tracking", "calibration", "body_model"})
+    EXPECT_EQ(count_in(run.log.at(s), s, "unaccounted"), 0) << run.log.at(s);
 }
 
 }  // namespace
