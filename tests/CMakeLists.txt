@@ -58,7 +58,13 @@ find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET magdot_cyclone_types FILES ${PROJECT_SOURCE_DIR}/idl/magdot.idl WARNINGS no-implicit-extensibility)
 add_executable(cyclone_peer interop/cyclone_peer.c)
 target_link_libraries(cyclone_peer PRIVATE magdot_cyclone_types CycloneDDS::ddsc m)
-set_target_properties(cyclone_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+# The same frames without their bounds, for the oversize rows.
+idlc_generate(TARGET magdot_cyclone_lax_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/interop/magdot_lax.idl
+              WARNINGS no-implicit-extensibility)
+add_executable(cyclone_oversize interop/cyclone_oversize.c)
+target_link_libraries(cyclone_oversize PRIVATE magdot_cyclone_lax_types CycloneDDS::ddsc)
+set_target_properties(cyclone_peer cyclone_oversize PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 magdot_test(interop_test SOURCES integration/interop_test.cpp LIBS magdot_common LABELS integration DDS)
-target_compile_definitions(interop_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_peer")
-add_dependencies(interop_test cyclone_peer magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
+target_compile_definitions(interop_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_peer"
+                                                MAGDOT_CYCLONE_OVERSIZE="${CMAKE_BINARY_DIR}/tests/cyclone_oversize")
+add_dependencies(interop_test cyclone_peer cyclone_oversize magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)

@@ -5,13 +5,49 @@
 #include <mutex>
 #include <thread>
 
+#include <atomic>
+#include <cstdio>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "common/error.h"
 
 namespace magdot::dds {
 namespace {
+
+std::atomic<long> oversize{0};
+
+class MiddlewareLog : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  explicit MiddlewareLog(std::string name) : name_(std::move(name)) {}
+  void Consume(const eprosima::fastdds::dds::Log::Entry& e) override {
+    // RTPS_READER_HISTORY: "Change payload size of 'N' bytes is larger than
+    // the history payload size of 'M' bytes and cannot be resized."
+    if (e.message.find("larger than the history payload size") != std::string::npos) ++oversize;
+    if (lines_ < kMaxLogLines) {
+      std::fprintf(stderr, "%s: middleware: %s: %s\n", name_.c_str(), e.context.category ? e.context.category : "",
+                   e.message.c_str());
+    } else if (lines_ == kMaxLogLines) {
+      std::fprintf(stderr, "%s: middleware: more log lines, not shown\n", name_.c_str());
+    }
+    ++lines_;
+  }
+
+ private:
+  std::string name_;
+  long lines_ = 0;
+};
+
+void take_middleware_log(const std::string& name) {
+  static std::once_flag once;
+  std::call_once(once, [&] {
+    namespace fl = eprosima::fastdds::dds;
+    fl::Log::ClearConsumers();
+    fl::Log::RegisterConsumer(std::make_unique<MiddlewareLog>(name));
+  });
+}
 
 std::atomic<bool> g_stop{false};
 
@@ -86,7 +122,12 @@ static void apply_liveliness_defaults(fdds::DomainParticipantQos& qos) {
   }
 }
 
+long middleware_oversize() { return oversize; }
+
+void flush_middleware_log() { eprosima::fastdds::dds::Log::Flush(); }
+
 Node::Node(const std::string& name, int domain) : name_(name) {
+  take_middleware_log(name);
   // The default QoS, which a profiles file (FASTRTPS_DEFAULT_PROFILES_FILE,
   // or DEFAULT_FASTRTPS_PROFILES.xml in the working directory) sets.
   auto* factory = fdds::DomainParticipantFactory::get_instance();

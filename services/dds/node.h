@@ -58,6 +58,17 @@ enum class Durability {
 // dead and its endpoints unmatched (unless a profile sets other values).
 inline constexpr std::chrono::milliseconds kLeaseDuration{2000};
 
+// Fast DDS drops a sample larger than the reader's payload (one beyond the
+// IDL's bounds, from a writer with laxer types) with a line in its log and
+// no status. Every node's process takes that log: such samples are counted
+// here (the process's readers together; as `lost.oversize`), and the log's
+// lines go to stderr, one line each, the first kMaxLogLines of them.
+inline constexpr long kMaxLogLines = 20;
+long middleware_oversize();
+// Waits until the middleware's log has been taken: at a stop, before the
+// final counts.
+void flush_middleware_log();
+
 // The domain: `--domain` when given, else MAGDOT_DOMAIN, else 0.
 int domain_from_env(int given = -1);
 
@@ -236,6 +247,7 @@ class Reader : private fdds::DataReaderListener {
   // the reader's history), which are then discarded.
   size_t detach() {
     reader_->set_listener(nullptr);
+    flush_middleware_log();
     std::lock_guard<std::mutex> lock(mutex_);
     Sample s;
     fdds::SampleInfo info;

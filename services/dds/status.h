@@ -99,6 +99,7 @@ void count_input(Counters& c, const Reader<PubSub>& in, const SequenceGaps& gaps
   c.lost_before[gap_key] = gaps.missing();
   c.lost_before["middleware"] = static_cast<Count>(in.lost());
   c.lost_before["rejected"] = static_cast<Count>(in.rejected());
+  c.lost_before["oversize"] = static_cast<Count>(middleware_oversize());
   c.dropped_by["overflow"] = static_cast<Count>(in.overflowed());
   c.received = static_cast<Count>(in.popped()) + c.dropped_by["overflow"] + c.dropped_by["at stop"];
   c.sessions = gaps.sessions();

@@ -214,9 +214,12 @@ TEST(Faults, KilledAcquisitionContinuesItsStream) {
   std::printf("acquisition killed: %ld angles missing, calibration counted %ld frames lost; discovered %.2f s after the "
               "restart, output resumed %.2f s after that\n",
               missing, gap, discovery_s(run), resumed);
-  // The target is 1 s; a resuming acquisition first asks for the
-  // stream's position and waits for its reader, and has been measured at
-  // 0.49 s and at 1.87 s after its discovery: 2.5 s is what holds today.
+  // The target is 1 s. A resuming acquisition first needs two
+  // matches with calibration (its positions, its reader); when the first
+  // endpoint announcement between them crosses the other's participant
+  // announcement, Fast DDS repairs it at its endpoint-discovery heartbeat,
+  // a fixed 1 s (EDPSimple's edp_heartbeat_period): measured 0.42-1.87 s,
+  // so 2.5 s is what holds.
   EXPECT_LT(resumed, 2.5);
   EXPECT_EQ(count_in(run.log.at("calibration"), "calibration", "unaccounted"), 0) << run.log.at("calibration");
   EXPECT_EQ(count_in(run.log.at("tracking"), "tracking", "unaccounted"), 0) << run.log.at("tracking");
@@ -278,8 +281,9 @@ TEST(Faults, KilledBodyModelIsCountedByItsSkeletonsNumbers) {
       // Tracking holds the last reorder window's frames until the stream has
       // been idle for 0.5 s; a skeleton there may go out after max-wait with
       // some joints' readings a frame earlier.
-      if (us < *pacing_frames.rbegin() - 1000000)
+      if (us < *pacing_frames.rbegin() - 1000000) {
         EXPECT_EQ(j.stamp_ns() / 1000, us) << j.joint().to_string() << ": not the skeleton's time";
+      }
       worst = std::max(worst, std::abs(it->second.first - j.theta_deg()));
       if (j.dof() == 2) worst = std::max(worst, std::abs(it->second.second - j.phi_deg()));
     }

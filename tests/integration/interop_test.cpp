@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "common/results_csv.h"
+#include "common/rig.h"
 #include "support/test_support.h"
 
 namespace magdot::test {
@@ -125,6 +126,11 @@ TEST_F(Cyclone, InjectedBadFramesAreRefusedAndCountedAndTheAnglesStayRight) {
   Process echo("magdot", {"echo", "magdot/joint_angles", "--idle", "3", "--timeout", "170", "--out", got});
   Process tracking("magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "1", "--reorder-window", "5"});
   Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--wait-subscribers", "1"});
+  // Frames beyond the IDL's bounds first, from unbounded types.
+  const std::string unit = load_rig(e.rig).units.front().id;
+  const RunResult big = Process(MAGDOT_CYCLONE_OVERSIZE, {unit}).finish(false, 60);
+  ASSERT_EQ(big.exit_code, 0) << big.err;
+  ASSERT_NE(big.out.find("oversize: 3 frames"), std::string::npos) << big.out;
   const RunResult inj = Process(MAGDOT_CYCLONE_PEER, {"inject", e.session, "10"}).finish(false, 150);
   ASSERT_EQ(inj.exit_code, 0) << inj.err;
   const RunResult ech = echo.finish(false, 180);
@@ -143,7 +149,11 @@ TEST_F(Cyclone, InjectedBadFramesAreRefusedAndCountedAndTheAnglesStayRight) {
   EXPECT_EQ(count_in(cal.err, "calibration", "refused.sensor"), 2) << cal.err;    // out of range, repeated
   EXPECT_EQ(count_in(cal.err, "calibration", "refused.seq"), 2) << cal.err;       // 1e9 jump, near 2^64
   EXPECT_EQ(count_in(cal.err, "calibration", "refused.unit"), 1 + flood) << cal.err;
-  EXPECT_EQ(count_in(cal.err, "calibration", "lost"), 0) << cal.err;
+  // Beyond the IDL's bounds: a 4,096-character unit id, 1,000 and 33
+  // readings. The middleware drops them before calibration sees them, and
+  // calibration counts them from its log.
+  EXPECT_EQ(count_in(cal.err, "calibration", "lost.oversize"), 3) << cal.err;
+  EXPECT_EQ(count_in(cal.err, "calibration", "lost"), 3) << cal.err;
   EXPECT_EQ(count_in(cal.err, "calibration", "unaccounted"), 0) << cal.err;
   EXPECT_EQ(count_in(trk.err, "tracking", "received"), frames) << trk.err;
   EXPECT_EQ(count_in(trk.err, "tracking", "lost"), 0) << trk.err;

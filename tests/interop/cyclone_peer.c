@@ -18,32 +18,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "dds/dds.h"
+#include "cyclone_dds.h"
 #include "magdot.h"
-
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static dds_entity_t participant(void) {
-  const char *env = getenv("MAGDOT_DOMAIN");
-  const dds_entity_t p = dds_create_participant(env ? (dds_domainid_t)atoi(env) : 0, NULL, NULL);
-  if (p < 0) {
-    fprintf(stderr, "cyclone_peer: cannot create a participant: %s\n", dds_strretcode(p));
-    exit(1);
-  }
-  return p;
-}
-
-static dds_qos_t *stream_qos(void) {
-  dds_qos_t *q = dds_create_qos();
-  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
-  return q;
-}
 
 static dds_entity_t reader(dds_entity_t p, const dds_topic_descriptor_t *desc, const char *name) {
   const dds_entity_t t = dds_create_topic(p, desc, name, NULL, NULL);
@@ -133,15 +109,7 @@ static uint64_t *next_seq(const char *unit) {
   return &streams[n_streams++].seq;
 }
 
-static void write_frame(dds_entity_t w, magdot_msg_UnitFrame *f) {
-  dds_return_t rc;
-  while ((rc = dds_write(w, f)) == DDS_RETCODE_TIMEOUT) {
-  }
-  if (rc != DDS_RETCODE_OK) {
-    fprintf(stderr, "cyclone_peer: write failed: %s\n", dds_strretcode(rc));
-    exit(1);
-  }
-}
+static void write_frame(dds_entity_t w, magdot_msg_UnitFrame *f) { write_sample(w, f); }
 
 /* A well-formed frame of `unit` at time `t_s`: every sensor, plausible field. */
 static void fill(magdot_msg_UnitFrame *f, magdot_msg_SensorReading *buf, const char *unit, double t_s) {
@@ -192,28 +160,7 @@ static int inject(const char *path, double flood_s) {
     return 1;
   }
   const dds_entity_t p = participant();
-  const dds_entity_t t = dds_create_topic(p, &magdot_msg_UnitFrame_desc, "magdot/raw", NULL, NULL);
-  dds_qos_t *q = stream_qos();
-  const dds_entity_t w = dds_create_writer(p, t, q, NULL);
-  dds_delete_qos(q);
-  if (w < 0) {
-    fprintf(stderr, "cyclone_peer: cannot write magdot/raw\n");
-    return 1;
-  }
-  /* Wait (with a deadline) for the calibration service's reader. */
-  dds_set_status_mask(w, DDS_PUBLICATION_MATCHED_STATUS);
-  const double deadline = now_s() + 30;
-  for (;;) {
-    dds_publication_matched_status_t st;
-    dds_get_publication_matched_status(w, &st);
-    if (st.current_count > 0) break;
-    if (now_s() > deadline) {
-      fprintf(stderr, "cyclone_peer: no reader of magdot/raw within 30 s\n");
-      return 1;
-    }
-    dds_sleepfor(DDS_MSECS(20));
-  }
-  dds_sleepfor(DDS_MSECS(300)); /* the reader's side of discovery */
+  const dds_entity_t w = matched_writer(p, &magdot_msg_UnitFrame_desc, "magdot/raw");
 
   char line[512], unit[33], cur_unit[33] = "";
   double t_s, cur_t = -1e300;

@@ -64,6 +64,10 @@ long take(const EchoOpts& o, Write write, Done done) {
   if (reader.lost() + reader.rejected() > 0)
     std::fprintf(stderr, "magdot echo: %ld samples lost and %ld rejected by the middleware on %s\n", reader.lost(),
                  reader.rejected(), o.topic.c_str());
+  dds::flush_middleware_log();
+  if (dds::middleware_oversize() > 0)
+    std::fprintf(stderr, "magdot echo: %ld samples beyond their type's bounds dropped by the middleware\n",
+                 dds::middleware_oversize());
   done();
   std::fprintf(stderr, "magdot echo: %ld samples from %s\n", n, o.topic.c_str());
   std::fflush(stderr);
