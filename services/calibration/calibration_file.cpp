@@ -1,18 +1,44 @@
 #include "calibration/calibration_file.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include <Eigen/LU>
+
+#include "common/atomic_file.h"
+#include "common/csv.h"
 #include "common/error.h"
 
 namespace magdot::calibration {
 namespace {
 
-std::vector<Eigen::Vector3d> read_vectors(const YamlContext& y, const YAML::Node& n, const std::string& key) {
+// Physical ranges of what a calibration holds: a field within the
+// MLX90393's ±50 mT, a thermal coefficient within ±5 %/°C (the sensor's is
+// about 0.1 %/°C), temperatures within its -40..125 °C.
+constexpr double kMaxField_uT = 50000.0;
+constexpr double kMaxK_per_C = 0.05;
+constexpr double kMinTemp_C = -40.0, kMaxTemp_C = 125.0;
+// A soft-iron matrix maps the field back to the sensor's: one that (nearly)
+// collapses a direction cannot be a correction.
+constexpr double kMinSoftIronDet = 1e-3;
+
+std::vector<Eigen::Vector3d> read_vectors(const YamlContext& y, const YAML::Node& n, const std::string& key,
+                                          double max_abs) {
   if (!n.IsSequence() || n.size() == 0) y.fail(n, key, "expected a list of [x, y, z]");
   std::vector<Eigen::Vector3d> v;
-  for (size_t i = 0; i < n.size(); ++i) v.push_back(y.vec3(n[i], key + "[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    v.push_back(y.vec3(n[i], k));
+    if (v.back().cwiseAbs().maxCoeff() > max_abs) y.fail(n[i], k, "outside ±" + format_double(max_abs));
+  }
   return v;
+}
+
+double temperature(const YamlContext& y, const YAML::Node& n, const std::string& key) {
+  const double t = y.number(n, key);
+  if (t < kMinTemp_C || t > kMaxTemp_C) y.fail(n, key, "outside the MLX90393's -40..125 °C");
+  return t;
 }
 
 // printf into a string.
@@ -67,11 +93,21 @@ Calibration load_calibration(const std::string& path) {
   return parse_calibration(load_yaml_file(path), path);
 }
 
+namespace {
+Calibration parse_calibration_document(const YAML::Node& root, const std::string& path);
+}
+
+Calibration parse_calibration(const YAML::Node& root, const std::string& path) {
+  return named_yaml_errors(path, [&] { return parse_calibration_document(root, path); });
+}
+
 Calibration parse_calibration(const std::string& text, const std::string& name) {
   return parse_calibration(load_yaml_text(text, name), name);
 }
 
-Calibration parse_calibration(const YAML::Node& root, const std::string& path) {
+namespace {
+
+Calibration parse_calibration_document(const YAML::Node& root, const std::string& path) {
   YamlContext y(path);
   Calibration cal;
   cal.source = path;
@@ -82,7 +118,7 @@ Calibration parse_calibration(const YAML::Node& root, const std::string& path) {
   if (const YAML::Node joints = root["joints"]) {
     if (!joints.IsMap()) y.fail(joints, "joints", "expected a mapping of joint ids");
     for (const auto& kv : joints) {
-      const std::string id = kv.first.Scalar(), k = "joints." + id + ".skin";
+      const std::string id = y.id(kv.first, "joints"), k = "joints." + id + ".skin";
       const YAML::Node sk = y.child(kv.second, "skin", k);
       SkinCorrection c;
       c.zero_deg = y.number(y.child(sk, "zero_deg", k + ".zero_deg"), k + ".zero_deg");
@@ -95,20 +131,22 @@ Calibration parse_calibration(const YAML::Node& root, const std::string& path) {
   const YAML::Node units = y.child(root, "units", "units");
   if (!units.IsMap() && !units.IsNull()) y.fail(units, "units", "expected a mapping of unit ids");
   for (const auto& kv : units) {
-    const std::string id = kv.first.Scalar(), k = "units." + id;
+    const std::string id = y.id(kv.first, "units"), k = "units." + id;
+    if (!kv.second.IsMap()) y.fail(kv.second, k, "expected a mapping of calibration steps");
     UnitCalibration u;
     if (const YAML::Node t = kv.second["thermal"]) {
-      u.t_ref_C = y.number(y.child(t, "t_ref_C", k + ".thermal.t_ref_C"), k + ".thermal.t_ref_C");
-      u.k_per_C = read_vectors(y, y.child(t, "k_per_C", k + ".thermal.k_per_C"), k + ".thermal.k_per_C");
+      u.t_ref_C = temperature(y, y.child(t, "t_ref_C", k + ".thermal.t_ref_C"), k + ".thermal.t_ref_C");
+      u.k_per_C = read_vectors(y, y.child(t, "k_per_C", k + ".thermal.k_per_C"), k + ".thermal.k_per_C", kMaxK_per_C);
     }
     if (const YAML::Node b = kv.second["bias"]) {
-      u.bias_temp_C = y.number(y.child(b, "temp_C", k + ".bias.temp_C"), k + ".bias.temp_C");
-      u.bias_uT = read_vectors(y, y.child(b, "field_uT", k + ".bias.field_uT"), k + ".bias.field_uT");
+      u.bias_temp_C = temperature(y, y.child(b, "temp_C", k + ".bias.temp_C"), k + ".bias.temp_C");
+      u.bias_uT = read_vectors(y, y.child(b, "field_uT", k + ".bias.field_uT"), k + ".bias.field_uT", kMaxField_uT);
     }
     if (const YAML::Node ir = kv.second["iron"]) {
       const std::string ik = k + ".iron";
       u.iron_fit_rms_pct = y.number(y.child(ir, "fit_rms_pct", ik + ".fit_rms_pct"), ik + ".fit_rms_pct");
-      u.hard_iron_uT = read_vectors(y, y.child(ir, "hard_iron_uT", ik + ".hard_iron_uT"), ik + ".hard_iron_uT");
+      u.hard_iron_uT =
+          read_vectors(y, y.child(ir, "hard_iron_uT", ik + ".hard_iron_uT"), ik + ".hard_iron_uT", kMaxField_uT);
       const YAML::Node m = y.child(ir, "soft_iron", ik + ".soft_iron");
       if (!m.IsSequence() || m.size() != u.hard_iron_uT.size())
         y.fail(m, ik + ".soft_iron", "expected one 3x3 matrix (9 numbers) per sensor");
@@ -118,6 +156,8 @@ Calibration parse_calibration(const YAML::Node& root, const std::string& path) {
         if (!m[i].IsSequence() || m[i].size() != 9) y.fail(m[i], mk, "expected 9 numbers (row major)");
         Eigen::Matrix3d M;
         for (int j = 0; j < 9; ++j) M(j / 3, j % 3) = y.number(m[i][j], mk);
+        if (!(std::abs(M.determinant()) >= kMinSoftIronDet))
+          y.fail(m[i], mk, "singular (|det| below " + format_double(kMinSoftIronDet) + ")");
         mats.push_back(M);
       }
       u.soft_iron = mats;
@@ -129,6 +169,8 @@ Calibration parse_calibration(const YAML::Node& root, const std::string& path) {
   }
   return cal;
 }
+
+}  // namespace
 
 std::string calibration_yaml(const Calibration& cal) {
   std::string out;
@@ -163,11 +205,16 @@ std::string calibration_yaml(const Calibration& cal) {
 }
 
 void save_calibration(const Calibration& cal, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) fail(path, 0, "", "cannot write calibration");
+  // What is written must load: a fit gone wrong (NaN, a singular matrix,
+  // a coefficient beyond any sensor's) is refused here, naming the key,
+  // and the old file stays.
   const std::string text = calibration_yaml(cal);
-  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !written) fail(path, 0, "", "write failed");
+  try {
+    parse_calibration(text, path);
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (in what would be written: not written)", e.key());
+  }
+  write_file_atomically(path, text);
 }
 
 std::string describe(const Calibration& cal) {

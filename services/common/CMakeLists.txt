@@ -1,5 +1,6 @@
 # Shared by every stage: rig model, recording I/O, errors, geometry, joint and body kinematics, physics (dipole, octupole and cylinder fields), sensor model.
 add_library(magdot_common STATIC
+  atomic_file.cpp
   csv.cpp
   error.cpp
   geometry.cpp

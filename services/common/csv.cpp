@@ -3,8 +3,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "common/error.h"
+#include "common/limits.h"
 
 namespace magdot {
 namespace {
@@ -17,7 +19,10 @@ std::string_view trim(std::string_view s) {
 
 }  // namespace
 
-CsvReader::CsvReader(const std::string& path) : path_(path), in_(path) {
+CsvReader::CsvReader(const std::string& path) : path_(path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail(path_, 0, "", "is a directory, not a file");
+  in_.open(path, std::ios::binary);
   if (!in_) fail(path_, 0, "", std::string("cannot open: ") + std::strerror(errno));
   if (!read_line()) fail(path_, 0, "", "empty file: no header line");
   split();
@@ -25,15 +30,25 @@ CsvReader::CsvReader(const std::string& path) : path_(path), in_(path) {
 }
 
 bool CsvReader::read_line() {
-  while (std::getline(in_, buf_)) {
+  // Byte by byte from the stream's buffer, so that no line holds more than
+  // limits::kMaxCsvLineBytes in memory.
+  std::streambuf* sb = in_.rdbuf();
+  for (;;) {
+    buf_.clear();
+    int c = sb->sbumpc();
+    if (c == std::char_traits<char>::eof()) return false;
+    while (c != std::char_traits<char>::eof() && c != '\n') {
+      if (static_cast<long>(buf_.size()) >= limits::kMaxCsvLineBytes)
+        fail(path_, line_ + 1, "", "line longer than " + std::to_string(limits::kMaxCsvLineBytes >> 20) + " MB");
+      buf_.push_back(static_cast<char>(c));
+      c = sb->sbumpc();
+    }
     ++line_;
     bytes_ += static_cast<long>(buf_.size()) + 1;
     std::string_view v = trim(buf_);
     if (v.empty() || v.front() == '#') continue;
     return true;
   }
-  if (in_.bad()) fail(path_, line_, "", "read error");
-  return false;
 }
 
 void CsvReader::split() {
@@ -97,15 +112,9 @@ long CsvReader::integer(size_t i) const {
 }
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
-    : path_(path), columns_(header.size()) {
-  f_ = path == "-" ? stdout : std::fopen(path.c_str(), "wb");
-  if (!f_) fail(path, 0, "", std::string("cannot write: ") + std::strerror(errno));
+    : path_(path), out_(path), columns_(header.size()) {
   for (const auto& h : header) str(h);
   end_row();
-}
-
-CsvWriter::~CsvWriter() {
-  if (f_ && f_ != stdout) std::fclose(f_);
 }
 
 void CsvWriter::sep() {
@@ -145,24 +154,12 @@ void CsvWriter::end_row() {
     fail(path_, 0, "", "internal: row has " + std::to_string(col_) + " fields, header " +
                            std::to_string(columns_));
   row_.push_back('\n');
-  if (std::fwrite(row_.data(), 1, row_.size(), f_) != row_.size())
-    fail(path_, 0, "", std::string("write failed: ") + std::strerror(errno));
-  if (f_ == stdout) std::fflush(f_);  // a live stream is read as it comes
+  out_.write(row_);
   row_.clear();
   col_ = 0;
 }
 
-void CsvWriter::close() {
-  if (f_ == stdout) {
-    f_ = nullptr;
-    return;
-  }
-  if (f_ && std::fclose(f_) != 0) {
-    f_ = nullptr;
-    fail(path_, 0, "", std::string("write failed: ") + std::strerror(errno));
-  }
-  f_ = nullptr;
-}
+void CsvWriter::close() { out_.commit(); }
 
 std::string format_double(double v) {
   char buf[64];

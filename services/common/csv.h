@@ -2,11 +2,12 @@
 // Streaming reader and writer for the CSV files of SPEC §4: one header line,
 // comma-separated, '#' lines ignored. Columns are found by name, so files
 // that carry extra optional columns read the same.
-#include <cstdio>
 #include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "common/atomic_file.h"
 
 namespace magdot {
 
@@ -51,12 +52,12 @@ class CsvReader {
 };
 
 // Writes rows with a fixed column set; numbers in a fixed, locale-free format
-// so that the same data give the same bytes.
-// Writes a CSV file; the path "-" is standard output, flushed at each row.
+// so that the same data give the same bytes. The file appears at close()
+// (AtomicFile): a writer destroyed before, on an error, leaves the old file.
+// The path "-" is standard output, flushed at each row.
 class CsvWriter {
  public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
-  ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
 
@@ -71,7 +72,7 @@ class CsvWriter {
  private:
   void sep();
   std::string path_;
-  FILE* f_ = nullptr;
+  AtomicFile out_;
   size_t columns_;
   size_t col_ = 0;
   std::string row_;

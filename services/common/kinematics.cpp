@@ -75,7 +75,7 @@ Body build_body(const Rig& rig, const std::map<std::string, JointGeometry>& geom
     const YAML::Node& n = segs[i];
     const std::string k = "body.segments[" + std::to_string(i) + "]";
     BodySegment s;
-    s.id = y.string(y.child(n, "id", k + ".id"), k + ".id");
+    s.id = y.id(y.child(n, "id", k + ".id"), k + ".id");
     if (index.count(s.id)) y.fail(n["id"], k + ".id", "duplicate segment '" + s.id + "'");
     if (n["parent"]) {
       const std::string parent = y.string(n["parent"], k + ".parent");

@@ -1,20 +1,40 @@
 #include "common/results_csv.h"
 
 #include <cmath>
+#include <map>
 
 #include "common/csv.h"
+#include "common/rig.h"
 
 namespace magdot {
+namespace {
+
+// Angles are read in degrees; beyond a turn either way a value is not one.
+constexpr double kMaxAngle_deg = 360.0;
+
+}  // namespace
 
 std::vector<AngleRow> read_angles(const std::string& path) {
   CsvReader r(path);
   const size_t t = r.require("t_s"), j = r.require("joint"), th = r.require("theta_deg"),
                ph = r.require("phi_deg");
   std::vector<AngleRow> rows;
+  std::map<std::string, double> last_t;  // per joint: rows come in time order, once each
+  auto angle = [&](size_t i) {
+    const double v = r.number(i);
+    if (std::abs(v) > kMaxAngle_deg) r.fail_field(i, "not an angle in degrees: " + std::string(r.field(i)));
+    return v;
+  };
   while (r.next()) {
-    AngleRow a{r.number(t), std::string(r.field(j)), r.number(th), std::nullopt, r.line()};
-    if (a.joint.empty()) r.fail_field(j, "empty joint id");
-    if (!r.empty(ph)) a.phi_deg = r.number(ph);
+    AngleRow a{r.number(t), std::string(r.field(j)), angle(th), std::nullopt, r.line()};
+    if (!valid_id(a.joint)) r.fail_field(j, "'" + a.joint + "' is not a joint id");
+    if (!r.empty(ph)) a.phi_deg = angle(ph);
+    const auto [it, fresh] = last_t.try_emplace(a.joint, a.t_s);
+    if (!fresh) {
+      if (a.t_s == it->second) r.fail_field(t, "a second row of joint " + a.joint + " at " + std::string(r.field(t)));
+      if (a.t_s < it->second) r.fail_field(t, "joint " + a.joint + "'s time goes back to " + std::string(r.field(t)));
+      it->second = a.t_s;
+    }
     rows.push_back(std::move(a));
   }
   return rows;

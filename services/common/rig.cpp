@@ -1,12 +1,18 @@
 #include "common/rig.h"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
+#include <set>
 #include <sstream>
 
+#include "common/csv.h"
 #include "common/error.h"
+#include "common/limits.h"
 #include "common/physics/multipole_field.h"
 
 namespace magdot {
@@ -33,10 +39,40 @@ double YamlContext::number_or(const YAML::Node& parent, const std::string& name,
   return number(parent[name], key);
 }
 
-long YamlContext::integer(const YAML::Node& node, const std::string& key) const {
-  double v = number(node, key);
-  if (v != std::floor(v) || std::fabs(v) > 1e15) fail(node, key, "expected an integer");
+long YamlContext::integer(const YAML::Node& node, const std::string& key, long lo, long hi) const {
+  const double v = number(node, key);
+  if (v != std::floor(v)) fail(node, key, "expected a whole number");
+  if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    fail(node, key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + " (got " + node.Scalar() + ")");
   return static_cast<long>(v);
+}
+
+bool valid_id(const std::string& id) {
+  if (id.empty() || id.size() > limits::kMaxIdLength) return false;
+  for (const char c : id)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.') return false;
+  return true;
+}
+
+std::string YamlContext::id(const YAML::Node& node, const std::string& key) const {
+  const std::string v = string(node, key);
+  if (!valid_id(v))
+    fail(node, key, "'" + v + "' is not an id: 1 to " + std::to_string(limits::kMaxIdLength) +
+                        " of letters, digits, _, - and .");
+  return v;
+}
+
+double YamlContext::seconds(const YAML::Node& node, const std::string& key) const {
+  const double v = number(node, key);
+  if (!(v > 0)) fail(node, key, "must be > 0");
+  if (v > limits::kMaxDuration_s) fail(node, key, "must be at most " + format_double(limits::kMaxDuration_s) + " s");
+  return v;
+}
+
+double YamlContext::seconds_or(const YAML::Node& parent, const std::string& name, const std::string& key,
+                               double fallback) const {
+  if (!parent.IsMap() || !parent[name]) return fallback;
+  return seconds(parent[name], key);
 }
 
 std::string YamlContext::string(const YAML::Node& node, const std::string& key) const {
@@ -68,20 +104,65 @@ YAML::Node YamlContext::child(const YAML::Node& parent, const std::string& name,
   return n;
 }
 
-YAML::Node load_yaml_text(const std::string& text, const std::string& name) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    magdot::fail(name, e.mark.line + 1, "", "YAML syntax: " + e.msg);
+namespace {
+
+long line_of(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+// yaml-cpp keeps every entry of a mapping, and node[key] finds the first:
+// a key given twice would silently lose the second.
+void check_strict(const YAML::Node& n, const std::string& name, const std::string& key, int depth) {
+  if (depth > limits::kMaxYamlDepth)
+    magdot::fail(name, line_of(n), key, "nested deeper than " + std::to_string(limits::kMaxYamlDepth) + " levels");
+  if (n.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : n) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      const std::string full = key.empty() ? k : key + "." + k;
+      if (!kv.first.IsScalar()) magdot::fail(name, line_of(kv.first), key, "a key that is not a plain scalar");
+      if (!seen.insert(k).second) magdot::fail(name, line_of(kv.first), full, "duplicate key");
+      check_strict(kv.second, name, full, depth + 1);
+    }
+  } else if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i) check_strict(n[i], name, key + "[" + std::to_string(i) + "]", depth + 1);
   }
 }
 
+}  // namespace
+
+YAML::Node load_yaml_text(const std::string& text, const std::string& name) {
+  if (static_cast<long>(text.size()) > limits::kMaxYamlBytes)
+    magdot::fail(name, 0, "", "larger than " + std::to_string(limits::kMaxYamlBytes >> 20) + " MB");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    magdot::fail(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML syntax: " + e.msg);
+  }
+  named_yaml_errors(name, [&] { check_strict(root, name, "", 0); });
+  return root;
+}
+
+std::string read_text_file(const std::string& path, long max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) magdot::fail(path, 0, "", "is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) magdot::fail(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && static_cast<long>(size) > max_bytes)
+    magdot::fail(path, 0, "", "larger than " + std::to_string(max_bytes >> 20) + " MB");
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (static_cast<long>(text.size()) > max_bytes)
+      magdot::fail(path, 0, "", "larger than " + std::to_string(max_bytes >> 20) + " MB");
+  }
+  if (in.bad()) magdot::fail(path, 0, "", "read error");
+  return text;
+}
+
 YAML::Node load_yaml_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) magdot::fail(path, 0, "", "cannot open");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_yaml_text(ss.str(), path);
+  return load_yaml_text(read_text_file(path, limits::kMaxYamlBytes), path);
 }
 
 double Magnet::octupole_mm2() const { return physics::cylinder_octupole_mm2(diameter_mm, length_mm); }
@@ -108,12 +189,8 @@ namespace {
 
 Unit parse_unit(const YamlContext& y, const YAML::Node& n, const std::string& key) {
   if (!n.IsMap()) y.fail(n, key, "expected a mapping");
-  static const std::regex id_re("[A-Za-z0-9_-]+");
   Unit u;
-  YAML::Node idn = y.child(n, "id", key + ".id");
-  u.id = y.string(idn, key + ".id");
-  if (!std::regex_match(u.id, id_re))
-    y.fail(idn, key + ".id", "'" + u.id + "' is not of [A-Za-z0-9_-]+");
+  u.id = y.id(y.child(n, "id", key + ".id"), key + ".id");
   const std::string k = "units[" + u.id + "]";
   YAML::Node s = y.child(n, "sensors_mm", k + ".sensors_mm");
   if (!s.IsSequence()) y.fail(s, k + ".sensors_mm", "expected a list of [x, y, z]");
@@ -142,7 +219,7 @@ Unit parse_unit(const YamlContext& y, const YAML::Node& n, const std::string& ke
 
 }  // namespace
 
-Rig parse_rig(const std::string& text, const std::string& name) {
+static Rig parse_rig_document(const std::string& text, const std::string& name) {
   YamlContext y(name);
   Rig rig;
   rig.source = name;
@@ -158,8 +235,7 @@ Rig parse_rig(const std::string& text, const std::string& name) {
     unit_ids[u.id] = i;
     rig.units.push_back(std::move(u));
   }
-  YAML::Node joints = root["joints"];
-  if (!joints) joints = YAML::Node(YAML::NodeType::Sequence);
+  const YAML::Node joints = root["joints"] ? root["joints"] : YAML::Node(YAML::NodeType::Sequence);
   if (!joints.IsSequence()) y.fail(joints, "joints", "expected a list");
   std::map<std::string, std::string> role_of;  // "proximal:unit" -> joint
   for (size_t i = 0; i < joints.size(); ++i) {
@@ -167,12 +243,11 @@ Rig parse_rig(const std::string& text, const std::string& name) {
     std::string k = "joints[" + std::to_string(i) + "]";
     if (!n.IsMap()) y.fail(n, k, "expected a mapping");
     Joint j;
-    j.id = y.string(y.child(n, "id", k + ".id"), k + ".id");
+    j.id = y.id(y.child(n, "id", k + ".id"), k + ".id");
     if (rig.find_joint(j.id)) y.fail(n["id"], k + ".id", "duplicate joint id '" + j.id + "'");
     k = "joints[" + j.id + "]";
     YAML::Node dofn = y.child(n, "dof", k + ".dof");
-    j.dof = static_cast<int>(y.integer(dofn, k + ".dof"));
-    if (j.dof != 1 && j.dof != 2) y.fail(dofn, k + ".dof", "must be 1 or 2 (got " + dofn.Scalar() + ")");
+    j.dof = static_cast<int>(y.integer(dofn, k + ".dof", 1, 2));
     for (const char* role : {"proximal", "distal"}) {
       YAML::Node rn = y.child(n, role, k + "." + role);
       std::string uid = y.string(rn, k + "." + role);
@@ -197,12 +272,10 @@ Rig parse_rig(const std::string& text, const std::string& name) {
   return rig;
 }
 
-Rig load_rig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) magdot::fail(path, 0, "", "cannot open rig file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_rig(ss.str(), path);
+Rig parse_rig(const std::string& text, const std::string& name) {
+  return named_yaml_errors(name, [&] { return parse_rig_document(text, name); });
 }
+
+Rig load_rig(const std::string& path) { return parse_rig(read_text_file(path, limits::kMaxYamlBytes), path); }
 
 }  // namespace magdot

@@ -7,6 +7,8 @@
 #include <vector>
 #include <yaml-cpp/yaml.h>
 
+#include "common/error.h"
+
 namespace magdot {
 
 constexpr int kMaxSensorsPerUnit = 32;
@@ -64,8 +66,14 @@ class YamlContext {
   double number(const YAML::Node& node, const std::string& key) const;
   double number_or(const YAML::Node& parent, const std::string& name, const std::string& key,
                    double fallback) const;
-  long integer(const YAML::Node& node, const std::string& key) const;
+  // A whole number in [lo, hi], checked before it is narrowed.
+  long integer(const YAML::Node& node, const std::string& key, long lo = -(1L << 53), long hi = 1L << 53) const;
   std::string string(const YAML::Node& node, const std::string& key) const;
+  // An id: 1 to limits::kMaxIdLength of [A-Za-z0-9_.-] (SPEC §3).
+  std::string id(const YAML::Node& node, const std::string& key) const;
+  // A time span in seconds: > 0 and at most limits::kMaxDuration_s.
+  double seconds(const YAML::Node& node, const std::string& key) const;
+  double seconds_or(const YAML::Node& parent, const std::string& name, const std::string& key, double fallback) const;
   bool boolean(const YAML::Node& node, const std::string& key) const;
   Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key) const;
   YAML::Node child(const YAML::Node& parent, const std::string& name,
@@ -76,7 +84,26 @@ class YamlContext {
   std::string file_;
 };
 
+// Parses YAML, refusing (with file, line and key) a syntax error, a key
+// given twice in one mapping, and nesting deeper than limits::kMaxYamlDepth;
+// a file also when it is a directory or larger than limits::kMaxYamlBytes.
 YAML::Node load_yaml_file(const std::string& path);
 YAML::Node load_yaml_text(const std::string& text, const std::string& name);
+// The whole of a text file, refused (named) when it is a directory, cannot
+// be read, or is larger than `max_bytes`.
+std::string read_text_file(const std::string& path, long max_bytes);
+// Whether `id` is a valid id (see YamlContext::id).
+bool valid_id(const std::string& id);
+
+// Runs `parse`, turning any yaml-cpp exception that escaped it into an Error
+// naming `file` and the line: no loader's failure goes unnamed.
+template <typename F>
+auto named_yaml_errors(const std::string& file, F&& parse) -> decltype(parse()) {
+  try {
+    return parse();
+  } catch (const YAML::Exception& e) {
+    magdot::fail(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "YAML: " + e.msg);
+  }
+}
 
 }  // namespace magdot

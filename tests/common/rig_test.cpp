@@ -104,7 +104,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"negative_moment", variant("moment_Am2: 0.2", "moment_Am2: -1"),
                 "^r\\.yaml:7: units\\[a\\]\\.magnet\\.moment_Am2: must be > 0"},
         BadCase{"dof_3", variant("dof: 2", "dof: 3"),
-                "^r\\.yaml:16: joints\\[j\\]\\.dof: must be 1 or 2"},
+                "^r\\.yaml:16: joints\\[j\\]\\.dof: must be in 1\\.\\.2 \\(got 3\\)$"},
+        // Checked before it is narrowed: 2^32 + 1 is not read as 1.
+        BadCase{"dof_wraps", variant("dof: 2", "dof: 4294967297"),
+                "^r\\.yaml:16: joints\\[j\\]\\.dof: must be in 1\\.\\.2 \\(got 4294967297\\)$"},
+        BadCase{"duplicate_key", variant("dof: 2", "dof: 2\n    dof: 1"),
+                "^r\\.yaml:17: joints\\[0\\]\\.dof: duplicate key$"},
+        BadCase{"joint_id_yaml_characters", variant("id: j", "id: 'el: bow #x'"),
+                "^r\\.yaml:15: joints\\[0\\]\\.id: 'el: bow #x' is not an id"},
+        BadCase{"id_too_long", variant("id: j", "id: " + std::string(33, 'j')),
+                "^r\\.yaml:15: joints\\[0\\]\\.id: 'j+' is not an id: 1 to 32 "},
+        BadCase{"nested_too_deep", "units: " + std::string(100, '[') + std::string(100, ']') + "\n",
+                "^r\\.yaml:1: units(\\[0\\])+: nested deeper than 64 levels$"},
         BadCase{"dof_text", variant("dof: 2", "dof: two"),
                 "^r\\.yaml:16: joints\\[j\\]\\.dof: not a number: 'two'"},
         BadCase{"no_limb_axis", variant("    limb_axis_in_distal: [0, 0, 1]\n", ""),
@@ -124,7 +135,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"missing_magnet_key", variant("      moment_Am2: 0.2\n", ""),
                 "^r\\.yaml:\\d+: units\\[a\\]\\.magnet\\.moment_Am2: missing"},
         BadCase{"bad_id", variant("id: a\n", "id: 'a b'\n"),
-                "^r\\.yaml:2: units\\[0\\]\\.id: 'a b' is not of"},
+                "^r\\.yaml:2: units\\[0\\]\\.id: 'a b' is not an id: 1 to 32 of letters, digits, _, - and \\.$"},
         BadCase{"same_unit_twice", variant("distal: b", "distal: a"),
                 "^r\\.yaml:18: joints\\[j\\]\\.distal: proximal and distal are the same unit"},
         BadCase{"unit_twice_as_proximal",
@@ -141,7 +152,7 @@ TEST(Rig, MissingFileIsOneLine) {
     load_rig("/nonexistent/rig.yaml");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/rig.yaml: cannot open rig file");
+    EXPECT_STREQ(e.what(), "/nonexistent/rig.yaml: cannot open: No such file or directory");
   }
 }
 

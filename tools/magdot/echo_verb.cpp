@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/atomic_file.h"
 #include "common/csv.h"
 #include "common/error.h"
 #include "common/recording.h"
@@ -160,14 +161,10 @@ long echo(const EchoOpts& o) {
     return n;
   }
   if (t == dds::kCalibrationTopic) {
-    std::FILE* f = o.out == "-" ? stdout : std::fopen(o.out.c_str(), "w");
-    if (!f) fail(o.out, 0, "", "cannot write");
+    AtomicFile f(o.out);
     const long n = take<msg::CalibrationDocPubSubType>(o, [&](const msg::CalibrationDoc& d) {
-      std::fprintf(f, "# from %s\n%s", d.source().empty() ? "(no calibration)" : d.source().c_str(), d.yaml().c_str());
-      std::fflush(f);
-    }, [&] {
-      if (f != stdout) std::fclose(f);
-    });
+      f.write("# from " + (d.source().empty() ? std::string("(no calibration)") : d.source()) + "\n" + d.yaml());
+    }, [&] { f.commit(); });
     return n;
   }
   fail("", 0, "TOPIC", "unknown topic '" + t + "'");

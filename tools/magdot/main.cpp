@@ -1,5 +1,6 @@
 // magdot: the offline tools of SPEC §5, composing the same stage libraries the
 // DDS services run.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -7,6 +8,9 @@
 #include "verbs.h"
 
 int main(int argc, char** argv) {
+  // A file-size limit then fails the write (EFBIG), named like a full disk,
+  // instead of killing the process half-way.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"MagDot: drift-free joint-angle tracking with magnets (offline tools)", "magdot"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "magdot 0.1.0");

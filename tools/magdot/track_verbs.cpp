@@ -1,4 +1,5 @@
 // magdot localize, replay and eval (SPEC §5).
+#include <cmath>
 #include <cstdio>
 
 #include "calibration/calibration_file.h"
@@ -70,7 +71,13 @@ void add_track_verbs(CLI::App& app) {
   auto* ev = app.add_subcommand("eval", "Compare joint angles with the truth: RMSE, mean, max, coverage");
   ev->add_option("--truth", eo->truth, "Ground truth angles (truth.csv)")->required();
   ev->add_option("--angles", eo->angles, "Joint angles (magdot replay)")->required();
-  ev->add_option("--skip", eo->skip, "Leave out the first seconds")->check(CLI::NonNegativeNumber);
+  ev->add_option("--skip", eo->skip, "Leave out the first seconds")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            const double x = std::strtod(v.c_str(), nullptr);
+            return std::isfinite(x) && x >= 0 ? std::string() : "must be a finite number >= 0";
+          },
+          "SECONDS"));
   ev->callback([eo] {
     const auto e = tracking::evaluate(read_angles(eo->truth), read_angles(eo->angles), eo->skip);
     if (e.empty()) fail(eo->truth, 0, "", "no truth rows");

@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "common/geometry.h"
+#include "common/limits.h"
 
 namespace magdot::sim {
 namespace {
@@ -165,18 +166,20 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
       if (!(v > 0)) y.fail(p[name], kk + "." + name, "must be > 0");
       return v;
     };
+    auto seconds = [&](const char* name) { return y.seconds(y.child(p, name, kk + "." + name), kk + "." + name); };
+    auto cycles = [&] {
+      return p["cycles"] ? static_cast<int>(y.integer(p["cycles"], kk + ".cycles", 1, limits::kMaxCycles)) : 1;
+    };
     std::shared_ptr<MotionSegment> seg;
     JointState first;
     if (type == "sweep") {
       JointState a{num("from_deg"), num_or("from_phi_deg", 0)}, b{num("to_deg"), num_or("to_phi_deg", 0)};
-      const double period = positive("period_s", num("period_s"));
-      const double cycles = num_or("cycles", 1);
-      if (cycles < 1 || cycles != std::floor(cycles)) y.fail(p["cycles"], kk + ".cycles", "must be a whole number >= 1");
-      seg = std::make_shared<Sweep>(a, b, period, static_cast<int>(cycles));
+      const double period = seconds("period_s");
+      seg = std::make_shared<Sweep>(a, b, period, cycles());
       first = a;
     } else if (type == "hold") {
       JointState s{num("theta_deg"), num_or("phi_deg", 0)};
-      seg = std::make_shared<Hold>(s, positive("duration_s", num("duration_s")), num_or("ramp_s", 0));
+      seg = std::make_shared<Hold>(s, seconds("duration_s"), num_or("ramp_s", 0));
       first = s;
     } else if (type == "random") {
       const double lo = num("theta_min_deg"), hi = num("theta_max_deg");
@@ -184,7 +187,7 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
       const double plo = num_or("phi_min_deg", 0), phi = num_or("phi_max_deg", 0);
       if (phi < plo) y.fail(p["phi_max_deg"], kk + ".phi_max_deg", "below phi_min_deg");
       const double max_hz = positive("max_hz", num_or("max_hz", 0.3));
-      auto r = std::make_shared<RandomMotion>(positive("duration_s", num("duration_s")), lo, hi, plo, phi,
+      auto r = std::make_shared<RandomMotion>(seconds("duration_s"), lo, hi, plo, phi,
                                               max_hz, seed * 7919 + i);
       first = r->at(0, {});
       seg = r;
@@ -194,15 +197,14 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
       if (style != "walk" && style != "jog" && style != "run")
         y.fail(p["style"], kk + ".style", "must be walk, jog or run (got '" + style + "')");
       const double def_hz = style == "walk" ? 0.9 : style == "jog" ? 1.3 : 1.5;
-      seg = std::make_shared<Gait>(style, positive("duration_s", num("duration_s")),
+      seg = std::make_shared<Gait>(style, seconds("duration_s"),
                                    positive("stride_hz", num_or("stride_hz", def_hz)));
       first = {knee_gait_deg(style, 0), 0};
     } else if (type == "raise") {
       if (dof != 2) y.fail(item, kk, "raise is for 2-DoF joints");
       const std::string plane = y.string(y.child(p, "plane", kk + ".plane"), kk + ".plane");
       const double from = num("from_deg"), to = num("to_deg");
-      const double period = positive("period_s", num("period_s"));
-      const double cycles = num_or("cycles", 1);
+      const double period = seconds("period_s");
       JointState a, b;
       if (plane == "frontal") {
         a = {from, 0}, b = {to, 0};
@@ -214,7 +216,7 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
       } else {
         y.fail(p["plane"], kk + ".plane", "must be frontal, sagittal or transverse");
       }
-      seg = std::make_shared<Sweep>(a, b, period, static_cast<int>(std::max(1.0, cycles)));
+      seg = std::make_shared<Sweep>(a, b, period, cycles());
       first = a;
     } else {
       y.fail(item, k, "unknown motion '" + type + "' (sweep, hold, random, gait, raise)");

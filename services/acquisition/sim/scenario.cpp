@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/csv.h"
 #include "common/error.h"
+#include "common/limits.h"
 
 namespace magdot::sim {
 
@@ -90,9 +92,7 @@ TemperatureProfile parse_temperature(const YamlContext& y, const YAML::Node& n, 
   return t;
 }
 
-}  // namespace
-
-Scenario parse_scenario(const YAML::Node& root, const std::string& name, const Rig& rig) {
+Scenario parse_scenario_document(const YAML::Node& root, const std::string& name, const Rig& rig) {
   YamlContext y(name);
   Scenario s;
   s.source = name;
@@ -102,8 +102,7 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& name, const R
               "motions", "temperature", "sensor_errors", "clock", "drop_probability",
               "earth_field_uT", "skin", "interference", "room", "calibration"});
   if (root["seed"]) {
-    const long seed = y.integer(root["seed"], "seed");
-    if (seed < 0) y.fail(root["seed"], "seed", "must be >= 0");
+    const long seed = y.integer(root["seed"], "seed", 0, 1L << 53);
     s.seed = static_cast<unsigned long>(seed);
   }
   s.rate_hz = positive(y, root, "rate_hz", "rate_hz", 16.0);
@@ -149,8 +148,11 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& name, const R
     if (!s.motions.count(j.id)) s.motions[j.id] = JointMotion({}, {});
   double longest = 0;
   for (const auto& [id, m] : s.motions) longest = std::max(longest, m.duration_s());
-  s.duration_s = root["duration_s"] ? positive(y, root, "duration_s", "duration_s", 1.0) : longest;
+  s.duration_s = root["duration_s"] ? y.seconds(root["duration_s"], "duration_s") : longest;
   if (!(s.duration_s > 0)) y.fail(root, "duration_s", "missing, and the motions have no length");
+  if (s.duration_s > limits::kMaxDuration_s)
+    y.fail(root, "duration_s", "the motions last " + format_double(longest) + " s, more than the " +
+                                   format_double(limits::kMaxDuration_s) + " s a scenario may");
   if (const YAML::Node t = root["temperature"]) s.temperature = parse_temperature(y, t, "temperature");
   if (const YAML::Node e = root["sensor_errors"]) {
     check_keys(y, e, "sensor_errors",
@@ -231,14 +233,20 @@ Scenario parse_scenario(const YAML::Node& root, const std::string& name, const R
   }
   if (const YAML::Node c = root["calibration"]) {
     check_keys(y, c, "calibration", {"bias_s", "bias_temp_C", "thermal_s", "thermal_from_C", "thermal_to_C", "iron_s"});
-    s.bias_s = positive(y, c, "bias_s", "calibration.bias_s", s.bias_s);
+    s.bias_s = y.seconds_or(c, "bias_s", "calibration.bias_s", s.bias_s);
     s.bias_temp_C = y.number_or(c, "bias_temp_C", "calibration.bias_temp_C", s.bias_temp_C);
-    s.thermal_s = positive(y, c, "thermal_s", "calibration.thermal_s", s.thermal_s);
-    s.iron_s = positive(y, c, "iron_s", "calibration.iron_s", s.iron_s);
+    s.thermal_s = y.seconds_or(c, "thermal_s", "calibration.thermal_s", s.thermal_s);
+    s.iron_s = y.seconds_or(c, "iron_s", "calibration.iron_s", s.iron_s);
     s.thermal_from_C = y.number_or(c, "thermal_from_C", "calibration.thermal_from_C", s.thermal_from_C);
     s.thermal_to_C = y.number_or(c, "thermal_to_C", "calibration.thermal_to_C", s.thermal_to_C);
   }
   return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const YAML::Node& root, const std::string& name, const Rig& rig) {
+  return named_yaml_errors(name, [&] { return parse_scenario_document(root, name, rig); });
 }
 
 Scenario load_scenario(const std::string& path, const Rig& rig) {
