@@ -26,6 +26,8 @@ magdot_test(common_test
 magdot_test(idl_test SOURCES idl/idl_roundtrip_test.cpp LIBS magdot_idl)
 magdot_test(cli_test SOURCES integration/cli_test.cpp LIBS magdot_common LABELS integration)
 add_dependencies(cli_test magdot)
+magdot_test(limits_test SOURCES integration/limits_test.cpp LIBS magdot_common LABELS integration)
+add_dependencies(limits_test magdot)
 magdot_test(physics_test
   SOURCES common/dipole_field_test.cpp common/cylinder_field_test.cpp common/multipole_field_test.cpp
   LIBS magdot_common)

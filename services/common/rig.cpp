@@ -123,7 +123,9 @@ void check_strict(const YAML::Node& n, const std::string& name, const std::strin
       check_strict(kv.second, name, full, depth + 1);
     }
   } else if (n.IsSequence()) {
-    for (size_t i = 0; i < n.size(); ++i) check_strict(n[i], name, key + "[" + std::to_string(i) + "]", depth + 1);
+    // Past a few levels the key names the outermost list only.
+    for (size_t i = 0; i < n.size(); ++i)
+      check_strict(n[i], name, depth < 4 ? key + "[" + std::to_string(i) + "]" : key, depth + 1);
   }
 }
 

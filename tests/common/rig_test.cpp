@@ -115,7 +115,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"id_too_long", variant("id: j", "id: " + std::string(33, 'j')),
                 "^r\\.yaml:15: joints\\[0\\]\\.id: 'j+' is not an id: 1 to 32 "},
         BadCase{"nested_too_deep", "units: " + std::string(100, '[') + std::string(100, ']') + "\n",
-                "^r\\.yaml:1: units(\\[0\\])+: nested deeper than 64 levels$"},
+                "^r\\.yaml:1: units\\[0\\]\\[0\\]\\[0\\]: nested deeper than 64 levels$"},
         BadCase{"dof_text", variant("dof: 2", "dof: two"),
                 "^r\\.yaml:16: joints\\[j\\]\\.dof: not a number: 'two'"},
         BadCase{"no_limb_axis", variant("    limb_axis_in_distal: [0, 0, 1]\n", ""),

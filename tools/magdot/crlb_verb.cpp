@@ -2,6 +2,7 @@
 // every joint's angles along a scenario.
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 
 #include "acquisition/sim/scenario.h"
@@ -20,6 +21,16 @@ struct Summary {
   long unobservable = 0;
 };
 
+class BoundSink : public sim::SimulationSink {
+ public:
+  explicit BoundSink(std::function<void(const sim::TruthRelative&)> f) : f_(std::move(f)) {}
+  void frame(const UnitFrame&) override {}
+  void relative(const sim::TruthRelative& r) override { f_(r); }
+
+ private:
+  std::function<void(const sim::TruthRelative&)> f_;
+};
+
 }  // namespace
 
 void add_crlb_verb(CLI::App& app) {
@@ -34,21 +45,21 @@ void add_crlb_verb(CLI::App& app) {
   cmd->callback([o] {
     const Rig rig = load_rig(o->rig);
     sim::Scenario sc = sim::load_scenario(o->scenario, rig);
-    sim::RelativePoseSink sink;
-    sim::Simulator(rig, sc).run_session(sink);
     const SensorModel model;
     std::unique_ptr<CsvWriter> out;
     if (!o->out.empty())
       out = std::make_unique<CsvWriter>(o->out, std::vector<std::string>{"t_s", "joint", "sigma_theta_deg", "sigma_phi_deg"});
     std::map<std::string, Summary> sums;
-    for (const auto& r : sink.poses) {
+    // Each frame's bound as the simulator makes the frame: memory does not
+    // grow with the scenario's length.
+    BoundSink sink([&](const sim::TruthRelative& r) {
       const Joint& j = *rig.find_joint(r.joint);
       const auto b = tracking::joint_angle_crlb(*rig.find_unit(j.proximal), *rig.find_unit(j.distal), j,
                                                 r.s2_in_s1, model);
       Summary& s = sums[j.id];
       if (!b.observable) {
         ++s.unobservable;
-        continue;
+        return;
       }
       ++s.n;
       s.sum2_theta += b.sigma_theta_deg * b.sigma_theta_deg;
@@ -60,7 +71,8 @@ void add_crlb_verb(CLI::App& app) {
         if (j.dof == 2) out->num(b.sigma_phi_deg, 6); else out->blank();
         out->end_row();
       }
-    }
+    });
+    sim::Simulator(rig, sc).run_session(sink);
     if (out) out->close();
     std::printf("%-14s %7s %14s %14s %14s %14s\n", "joint", "frames", "rms_theta_deg", "max_theta_deg",
                 "rms_phi_deg", "max_phi_deg");

@@ -14,6 +14,10 @@ int main(int argc, char** argv) {
   CLI::App app{"MagDot: drift-free joint-angle tracking with magnets (offline tools)", "magdot"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "magdot 0.1.0");
+  // A usage error is one line too, as every other refusal.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "magdot: " + std::string(e.what()) + " (magdot --help for usage)\n";
+  });
   magdot::cli::add_rig_verb(app);
   magdot::cli::add_recording_verb(app);
   magdot::cli::add_simulate_verb(app);
