@@ -15,6 +15,9 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(MAGDOT_BUILD_TESTS "Build the unit and integration tests" ON)
 option(MAGDOT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# The parsers' fuzz targets linked with libFuzzer (clang; scripts/fuzz.sh
+# sets it up). Off, the same targets replay their corpus as tests.
+option(MAGDOT_FUZZ "Build the fuzz targets for libFuzzer" OFF)
 
 # Every dependency is a Debian 12 package (scripts/bootstrap.sh installs them).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

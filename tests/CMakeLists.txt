@@ -70,3 +70,6 @@ magdot_test(interop_test SOURCES integration/interop_test.cpp LIBS magdot_common
 target_compile_definitions(interop_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_peer"
                                                 MAGDOT_CYCLONE_OVERSIZE="${CMAKE_BINARY_DIR}/tests/cyclone_oversize")
 add_dependencies(interop_test cyclone_peer cyclone_oversize magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
+
+# The parsers' fuzz targets (tests/fuzz/).
+add_subdirectory(fuzz)
