@@ -22,25 +22,10 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${MAGDOT_FUZZ_BUILD_DIR:-$root/build-fuzz}
 jobs=${MAGDOT_JOBS:-2}
 
-bash "$root/scripts/bootstrap.sh" deps
-for p in clang libclang-rt-14-dev libfuzzer-14-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="${missing:-} $p"
-done
-if [ -n "${missing:-}" ]; then
-  echo "==> installing Debian packages:$missing"
-  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-  $sudo apt-get update -qq
-  # shellcheck disable=SC2086
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends $missing
-fi
-
-flags="-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer -g"
-echo "==> configuring $build (clang, libFuzzer, ASan + UBSan)"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" \
-  -DMAGDOT_FUZZ=ON -DMAGDOT_BUILD_BENCHMARKS=OFF >/dev/null
+# shellcheck source=scripts/clang_build.sh
+source "$root/scripts/clang_build.sh"
+clang_build_setup "$build" "-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow" libfuzzer-14-dev \
+  -- -DMAGDOT_FUZZ=ON
 cmake --build "$build" -j"$jobs" --target "${target}_fuzz"
 
 corpus=$build/corpus/$target crashes=$build/crashes/$target

@@ -4,8 +4,8 @@
 # clang into build-sanitize/ (apart from Release and Debug). Any report
 # fails the test that made it (-fno-sanitize-recover).
 #
-#   bash scripts/sanitize.sh                 # build, then every test
-#   bash scripts/sanitize.sh -L dds          # build, then ctest with these arguments
+#   bash scripts/sanitize.sh                 # build, then every test but the slow accuracy ones
+#   bash scripts/sanitize.sh -L accuracy     # build, then ctest with these arguments (the nightly run)
 #   bash scripts/sanitize.sh -R 'Dds|Services|Cyclone'
 #
 # Environment: MAGDOT_JOBS (default 2), MAGDOT_SANITIZE_BUILD_DIR
@@ -17,25 +17,9 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${MAGDOT_SANITIZE_BUILD_DIR:-$root/build-sanitize}
 jobs=${MAGDOT_JOBS:-2}
 
-bash "$root/scripts/bootstrap.sh" deps
-for p in clang libclang-rt-14-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="${missing:-} $p"
-done
-if [ -n "${missing:-}" ]; then
-  echo "==> installing Debian packages:$missing"
-  sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-  $sudo apt-get update -qq
-  # shellcheck disable=SC2086
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends $missing
-fi
-
-flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer -g"
-echo "==> configuring $build (clang, ASan + UBSan)"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined,float-cast-overflow" \
-  -DMAGDOT_BUILD_BENCHMARKS=OFF >/dev/null
+# shellcheck source=scripts/clang_build.sh
+source "$root/scripts/clang_build.sh"
+clang_build_setup "$build" "-fsanitize=address,undefined,float-cast-overflow"
 echo "==> building with $jobs job(s)"
 targets=()
 for t in ${MAGDOT_SANITIZE_TARGETS:-}; do targets+=(--target "$t"); done
@@ -54,4 +38,7 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:new_delete_type_mismatch=0}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 echo "==> running the tests under the sanitizers"
 cd "$build"
+# The accuracy tests (label accuracy) run minutes each under the
+# sanitizers: left to the nightly run (-L accuracy) unless arguments are given.
+[ $# -eq 0 ] && set -- -LE accuracy
 ctest --output-on-failure -j"$jobs" --timeout 1200 "$@"

@@ -34,7 +34,7 @@ magdot_test(physics_test
 magdot_test(acquisition_test SOURCES acquisition/simulator_test.cpp LIBS magdot_acquisition)
 magdot_test(tracking_test SOURCES tracking/paper_angles_test.cpp LIBS magdot_tracking magdot_acquisition)
 magdot_test(accuracy_test SOURCES integration/accuracy_test.cpp
-  LIBS magdot_pipeline magdot_acquisition LABELS integration)
+  LIBS magdot_pipeline magdot_acquisition LABELS integration accuracy)
 magdot_test(calibration_test SOURCES calibration/calibration_test.cpp LIBS magdot_calibration magdot_acquisition)
 
 # docs/accuracy.md is produced by this script: it must run, and fill every row.

@@ -25,8 +25,19 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   }
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (fs::is_directory(path, ec)) fail(path, 0, "", "cannot write: is a directory");
-  const fs::path p(path);
+  const fs::file_status st = fs::status(path, ec);  // through symbolic links
+  if (fs::is_directory(st)) fail(path, 0, "", "cannot write: is a directory");
+  // Not a file (a device such as /dev/null, a pipe): written as it comes;
+  // a rename would replace it.
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    f_ = std::fopen(path.c_str(), "wb");
+    if (!f_) fail(path, 0, "", "cannot write: " + reason());
+    return;
+  }
+  // A symbolic link keeps pointing where it did: the file it names is replaced.
+  target_ = fs::is_symlink(fs::symlink_status(path, ec)) ? fs::weakly_canonical(path, ec).string() : path;
+  if (target_.empty()) target_ = path;
+  const fs::path p(target_);
   const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
   std::string templ = (dir / ("." + p.filename().string() + ".tmp.XXXXXX")).string();
   const int fd = ::mkstemp(templ.data());
@@ -48,10 +59,9 @@ AtomicFile::~AtomicFile() { discard(); }
 
 void AtomicFile::discard() {
   if (!f_) return;
-  if (f_ != stdout) {
-    std::fclose(f_);
-    ::unlink(temp_.c_str());
-  }
+  if (f_ != stdout) std::fclose(f_);
+  if (!temp_.empty()) ::unlink(temp_.c_str());
+  temp_.clear();
   f_ = nullptr;
 }
 
@@ -67,9 +77,11 @@ void AtomicFile::write(std::string_view bytes) {
 
 void AtomicFile::commit() {
   if (!f_) return;
-  if (f_ == stdout) {
-    std::fflush(f_);
+  if (f_ == stdout || temp_.empty()) {  // written as it came
+    const bool flushed = std::fflush(f_) == 0;
+    const bool closed = f_ == stdout || std::fclose(f_) == 0;
     f_ = nullptr;
+    if (!flushed || !closed) fail(path_, 0, "", "write failed: " + reason());
     return;
   }
   // Every step's failure (a full disk shows at the flush or the sync)
@@ -81,13 +93,15 @@ void AtomicFile::commit() {
   }
   const int closed = std::fclose(f_);
   f_ = nullptr;
-  if (closed != 0 || std::rename(temp_.c_str(), path_.c_str()) != 0) {
+  if (closed != 0 || std::rename(temp_.c_str(), target_.c_str()) != 0) {
     const std::string why = reason();
     ::unlink(temp_.c_str());
+    temp_.clear();
     fail(path_, 0, "", "write failed: " + why);
   }
+  temp_.clear();
   // The rename itself is durable once the directory is synced.
-  const std::filesystem::path p(path_);
+  const std::filesystem::path p(target_);
   const std::string dir = p.has_parent_path() ? p.parent_path().string() : ".";
   const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
   if (dfd >= 0) {

@@ -4,8 +4,10 @@
 // commit() the old file (if any) is untouched; destroyed without a commit
 // (an error, a signal that unwinds), the temporary is removed. So a tool
 // may read X and write X (`--cal X --out X`), and a full disk or a bad
-// input half-way leaves what was there. The path "-" is standard output,
-// written as it comes.
+// input half-way leaves what was there. A symbolic link stays and the file
+// it names is replaced. The path "-" is standard output, and a path that is
+// not a regular file (a device such as /dev/null, a pipe) is that file:
+// both are written as the output comes.
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -32,7 +34,7 @@ class AtomicFile {
 
  private:
   void discard();
-  std::string path_, temp_;
+  std::string path_, target_, temp_;  // temp_: empty once renamed, or when written in place
   std::FILE* f_ = nullptr;
 };
 

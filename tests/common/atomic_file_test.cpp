@@ -1,8 +1,10 @@
 #include "common/atomic_file.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -51,6 +53,39 @@ TEST(AtomicFile, AnErrorBeforeTheCommitLeavesTheOldFile) {
   }
   EXPECT_EQ(test::read_file(path), "version: 1\n");
   EXPECT_TRUE(others(dir, "cal.yaml").empty());
+}
+
+// What is not a regular file is written, not replaced: `--out /dev/null`
+// must leave /dev/null a device. Shown on a pipe of the test's own.
+TEST(AtomicFile, WritesAPipeInPlace) {
+  const std::string dir = test::scratch_dir("atomic_pipe"), path = dir + "/pipe";
+  ASSERT_EQ(::mkfifo(path.c_str(), 0600), 0);
+  const int reader = ::open(path.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(reader, 0);
+  {
+    AtomicFile f(path);
+    f.write("through\n");
+    f.commit();
+  }
+  EXPECT_TRUE(fs::is_fifo(path));
+  char buf[16] = {};
+  EXPECT_EQ(::read(reader, buf, sizeof buf), 8);
+  EXPECT_STREQ(buf, "through\n");
+  ::close(reader);
+}
+
+// A symbolic link stays a link; the file it names gets the output.
+TEST(AtomicFile, ReplacesTheFileALinkNames) {
+  const std::string dir = test::scratch_dir("atomic_link");
+  test::write_file(dir + "/real.csv", "old\n");
+  fs::create_symlink("real.csv", dir + "/link.csv");
+  {
+    AtomicFile f(dir + "/link.csv");
+    f.write("new\n");
+    f.commit();
+  }
+  EXPECT_TRUE(fs::is_symlink(dir + "/link.csv"));
+  EXPECT_EQ(test::read_file(dir + "/real.csv"), "new\n");
 }
 
 TEST(AtomicFile, RefusesADirectoryAndAMissingDirectoryByName) {

@@ -37,9 +37,10 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 
-// What every case may use at most: resident memory, and address space under
-// RLIMIT_AS (the libraries' mappings included).
-constexpr long kMaxRss_MB = 128;
+// What every case may use at most: resident memory (a sanitizer's shadow
+// and quarantine need more), and address space under RLIMIT_AS (the
+// libraries' mappings included).
+constexpr long kMaxRss_MB = kSanitized ? 512 : 128;
 constexpr long kAddressSpace_MB = 1024;
 
 const char* kPrecious = "precious: an earlier result\n";

@@ -34,17 +34,28 @@ static inline dds_qos_t *stream_qos(void) {
   return q;
 }
 
+/* A stream endpoint of `topic` (a reader, or a writer), or exit 1. */
+static inline dds_entity_t stream_endpoint(dds_entity_t p, const dds_topic_descriptor_t *desc, const char *topic,
+                                           int writer) {
+  const dds_entity_t t = dds_create_topic(p, desc, topic, NULL, NULL);
+  dds_qos_t *q = stream_qos();
+  const dds_entity_t e = t < 0 ? t : writer ? dds_create_writer(p, t, q, NULL) : dds_create_reader(p, t, q, NULL);
+  dds_delete_qos(q);
+  if (e < 0) {
+    fprintf(stderr, "cyclone: cannot %s %s\n", writer ? "write" : "read", topic);
+    exit(1);
+  }
+  return e;
+}
+
+static inline dds_entity_t stream_reader(dds_entity_t p, const dds_topic_descriptor_t *desc, const char *topic) {
+  return stream_endpoint(p, desc, topic, 0);
+}
+
 /* A stream writer of `topic`, once a reader has matched (30 s at most) and
  * had time for its side of discovery. */
 static inline dds_entity_t matched_writer(dds_entity_t p, const dds_topic_descriptor_t *desc, const char *topic) {
-  const dds_entity_t t = dds_create_topic(p, desc, topic, NULL, NULL);
-  dds_qos_t *q = stream_qos();
-  const dds_entity_t w = dds_create_writer(p, t, q, NULL);
-  dds_delete_qos(q);
-  if (t < 0 || w < 0) {
-    fprintf(stderr, "cyclone: cannot write %s\n", topic);
-    exit(1);
-  }
+  const dds_entity_t w = stream_endpoint(p, desc, topic, 1);
   dds_set_status_mask(w, DDS_PUBLICATION_MATCHED_STATUS);
   const double deadline = now_s() + 30;
   for (;;) {

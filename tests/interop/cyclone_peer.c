@@ -21,18 +21,6 @@
 #include "cyclone_dds.h"
 #include "magdot.h"
 
-static dds_entity_t reader(dds_entity_t p, const dds_topic_descriptor_t *desc, const char *name) {
-  const dds_entity_t t = dds_create_topic(p, desc, name, NULL, NULL);
-  dds_qos_t *q = stream_qos();
-  const dds_entity_t r = dds_create_reader(p, t, q, NULL);
-  dds_delete_qos(q);
-  if (t < 0 || r < 0) {
-    fprintf(stderr, "cyclone_peer: cannot read %s\n", name);
-    exit(1);
-  }
-  return r;
-}
-
 /* Takes samples until IDLE_S pass without one (after the first) or
  * TIMEOUT_S in all; `row` writes one. Returns how many. */
 static long listen(dds_entity_t r, double idle_s, double timeout_s, void (*row)(FILE *, const void *), FILE *out) {
@@ -233,8 +221,8 @@ int main(int argc, char **argv) {
     }
     const int angles = strcmp(argv[1], "angles") == 0;
     const dds_entity_t p = participant();
-    const dds_entity_t r = angles ? reader(p, &magdot_msg_JointAngles_desc, "magdot/joint_angles")
-                                  : reader(p, &magdot_msg_Skeleton_desc, "magdot/skeleton");
+    const dds_entity_t r = angles ? stream_reader(p, &magdot_msg_JointAngles_desc, "magdot/joint_angles")
+                                  : stream_reader(p, &magdot_msg_Skeleton_desc, "magdot/skeleton");
     fprintf(out, angles ? "t_s,joint,theta_deg,phi_deg,quality\n" : "t_s,body,segment,x_mm,y_mm,z_mm,qw,qx,qy,qz\n");
     const long n = listen(r, atof(argv[3]), atof(argv[4]), angles ? angles_row : skeleton_row, out);
     fclose(out);
