@@ -31,8 +31,10 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(idl)
+add_subdirectory(sdk)
 add_subdirectory(services)
 add_subdirectory(tools/magdot)
+include(cmake/install.cmake)
 
 if(MAGDOT_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -17,8 +17,10 @@ foreach(idl ${MAGDOT_IDL_FILES})
   list(APPEND GEN_SOURCES ${out})
 endforeach()
 add_library(magdot_idl STATIC ${GEN_SOURCES})
-target_include_directories(magdot_idl PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(magdot_idl PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated> $<INSTALL_INTERFACE:include>)
 target_link_libraries(magdot_idl PUBLIC fastrtps fastcdr)
 # Generated code is not ours to warn about.
 target_compile_options(magdot_idl PRIVATE -w)
-set_target_properties(magdot_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(magdot_idl PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME types)
+add_library(magdot::types ALIAS magdot_idl)

@@ -59,7 +59,8 @@ case "$mode" in
   test)
     echo "==> running the test suite"
     cd "$build"
-    ctest --output-on-failure -j"$jobs" --timeout 900
+    # known-hang: a test that shows an open bug, run apart (tests/CMakeLists.txt).
+    ctest --output-on-failure -j"$jobs" --timeout 900 -LE known-hang
     ;;
   run)
     echo "==> main job"

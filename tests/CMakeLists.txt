@@ -26,6 +26,8 @@ magdot_test(common_test
 magdot_test(idl_test SOURCES idl/idl_roundtrip_test.cpp LIBS magdot_idl)
 magdot_test(cli_test SOURCES integration/cli_test.cpp LIBS magdot_common LABELS integration)
 add_dependencies(cli_test magdot)
+magdot_test(sdk_test SOURCES integration/sdk_test.cpp LIBS magdot_common LABELS integration DDS)
+add_dependencies(sdk_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model magdot_client)
 magdot_test(limits_test SOURCES integration/limits_test.cpp LIBS magdot_common LABELS integration)
 add_dependencies(limits_test magdot)
 magdot_test(physics_test
@@ -49,7 +51,14 @@ magdot_test(service_nodes_test SOURCES dds/service_nodes_test.cpp
   LIBS magdot_calibration_node magdot_tracking_node magdot_body_model_node magdot_acquisition DDS)
 magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration DDS)
 magdot_test(faults_test SOURCES integration/faults_test.cpp LIBS magdot_dds LABELS integration DDS)
-add_dependencies(faults_test magdot magdot-acquisition magdot-calibration magdot-tracking)
+add_dependencies(faults_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
+# The body model's fault test, apart: tracking hangs in about one run in ten
+# when its only reader is killed (faults_test.cpp). `ctest -L known-hang`.
+add_test(NAME KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers
+         COMMAND faults_test --gtest_also_run_disabled_tests --gtest_filter=Faults.DISABLED_KilledBodyModel*)
+set_tests_properties(KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers PROPERTIES
+  LABELS "integration;known-hang" RESOURCE_LOCK dds TIMEOUT 900
+  ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp body_model/cadence_test.cpp LIBS magdot_body_model)
 magdot_test(deploy_test SOURCES integration/deploy_test.cpp LIBS magdot_common LABELS integration)

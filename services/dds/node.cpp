@@ -72,13 +72,11 @@ extern "C" void on_signal(int) { g_stop = true; }
 
 int domain_from_env(int given) {
   if (given >= 0) return given;
-  const char* env = std::getenv("MAGDOT_DOMAIN");
-  if (!env || !*env) return 0;
-  char* end = nullptr;
-  const long d = std::strtol(env, &end, 10);
-  // DDS domains map onto UDP ports: 0..232 is the usable range.
-  if (*end || d < 0 || d > 232) fail("MAGDOT_DOMAIN", 0, "", std::string("not a domain id in 0..232: '") + env + "'");
-  return static_cast<int>(d);
+  try {
+    return client::domain_from_env();
+  } catch (const std::invalid_argument& e) {
+    throw Error(e.what());
+  }
 }
 
 void install_signal_handlers() {
@@ -185,26 +183,6 @@ fdds::DataWriterQos Node::writer_qos(Durability d) {
   return q;
 }
 
-fdds::DataReaderQos Node::reader_qos(Durability d) {
-  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  if (d == Durability::kStream) {
-    q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-    q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    // The listener takes every sample at once into the node's bounded
-    // queue (Reader): a bound here would only make the reader refuse
-    // samples, which the writer then resends out of order.
-    q.resource_limits().max_samples = fdds::LENGTH_UNLIMITED;
-    q.resource_limits().max_instances = fdds::LENGTH_UNLIMITED;
-    q.resource_limits().max_samples_per_instance = fdds::LENGTH_UNLIMITED;
-  } else {
-    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-    q.history().depth = 1;
-    q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-    latched_limits(q.resource_limits());
-  }
-  return q;
-}
+fdds::DataReaderQos Node::reader_qos(Durability d) { return client::reader_qos(d); }
 
 }  // namespace magdot::dds

@@ -26,19 +26,22 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "magdot/client.h"
+
 namespace magdot::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-// SPEC §6 topic names.
-inline constexpr const char* kRawTopic = "magdot/raw";
-inline constexpr const char* kCalibratedTopic = "magdot/calibrated";
-inline constexpr const char* kMagnetPoseTopic = "magdot/magnet_pose";
-inline constexpr const char* kJointAnglesTopic = "magdot/joint_angles";
-inline constexpr const char* kSkeletonTopic = "magdot/skeleton";
-inline constexpr const char* kCalibrationTopic = "magdot/calibration";
-inline constexpr const char* kStatusTopic = "magdot/status";
-inline constexpr const char* kStreamPositionTopic = "magdot/stream_position";
+// SPEC §6 topic names and the instances a topic holds: the SDK's, the one source.
+using client::kCalibratedTopic;
+using client::kCalibrationTopic;
+using client::kJointAnglesTopic;
+using client::kMagnetPoseTopic;
+using client::kMaxInstances;
+using client::kRawTopic;
+using client::kSkeletonTopic;
+using client::kStatusTopic;
+using client::kStreamPositionTopic;
 
 // A stream writer keeps at most kStreamDepth unacknowledged samples per
 // instance (unit, joint) before write() waits for its readers: more in
@@ -46,13 +49,8 @@ inline constexpr const char* kStreamPositionTopic = "magdot/stream_position";
 // writer pays for every unacknowledged sample at each heartbeat. Up to
 // kMaxInstances instances (Fast DDS wants room for all of them).
 inline constexpr int32_t kStreamDepth = 32;
-inline constexpr int32_t kMaxInstances = 64;
 
-// How a topic keeps its samples.
-enum class Durability {
-  kStream,     // reliable, keep all, volatile: every sample reaches every matched reader
-  kLatched,    // reliable, keep last 1 per instance, transient-local: late joiners get the last
-};
+using client::Durability;
 
 // A participant that stops announcing itself for this long is taken for
 // dead and its endpoints unmatched (unless a profile sets other values).

@@ -10,7 +10,7 @@
 namespace magdot::dds {
 
 void add_service_options(CLI::App& app, ServiceOptions& o) {
-  app.add_option("--domain", o.domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, 232));
+  app.add_option("--domain", o.domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, client::kMaxDomain));
   app.add_option("--wait-subscribers", o.wait_subscribers,
                  "Readers of this service's output to wait for before taking input, so that nothing is "
                  "published before anyone listens (default 0: start at once)")

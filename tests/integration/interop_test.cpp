@@ -53,12 +53,7 @@ class Cyclone : public ::testing::Test {
   void SetUp() override {
     // Cyclone on this host only: loopback, with its peers found by unicast
     // (the Fast DDS side keeps to loopback too: support/fastdds_loopback.xml).
-    ::setenv("CYCLONEDDS_URI",
-             "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/>"
-             "</Interfaces></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-             "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
-             "</Discovery></Domain></CycloneDDS>",
-             1);
+    ::setenv("CYCLONEDDS_URI", kCycloneLoopback, 1);
     ASSERT_NE(std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"), nullptr) << "run by ctest, with the loopback profile";
   }
 };

@@ -25,17 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = kSanitizedBuild;
 
 // What every case may use at most: resident memory (a sanitizer's shadow
 // and quarantine need more), and address space under RLIMIT_AS (the
@@ -342,8 +332,9 @@ TEST(Limits, EveryBadInputIsRefusedInOneLineAndDestroysNothing) {
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
       const std::string p = e.path().string();
       EXPECT_NE(e.path().filename().string().find(".tmp."), 0u) << what << ": a temporary left: " << p;
-      if (e.is_regular_file() && before.count(p) && before[p] != "(big)")
+      if (e.is_regular_file() && before.count(p) && before[p] != "(big)") {
         EXPECT_EQ(read_file(p), before[p]) << what << ": changed " << p;
+      }
       if (e.is_regular_file() && !before.count(p)) ADD_FAILURE() << what << ": wrote " << p;
     }
     table += "| " + k.verb + " | " + escape_md(k.input) + " | " + std::to_string(r.exit_code) + " | `" +

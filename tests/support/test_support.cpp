@@ -81,6 +81,10 @@ Process::Process(const std::string& program, const std::vector<std::string>& arg
   std::string bin = program.find('/') == std::string::npos
                         ? std::filesystem::path(MAGDOT_BIN).parent_path().string() + "/" + program
                         : program;
+  // The child's freopen would flush a copy of what this process has not
+  // written yet: flushed here, it is written once.
+  std::fflush(stdout);
+  std::fflush(stderr);
   pid_ = ::fork();
   if (pid_ == 0) {
     // A process group of its own: a deadline kills it with all it started.

@@ -31,6 +31,27 @@ RunResult run_magdot(const std::vector<std::string>& args);
 // the line leaves out (it names only the reasons that counted something).
 long count_in(const std::string& text, const std::string& service, const std::string& key);
 
+// Whether this build runs under AddressSanitizer (scripts/sanitize.sh).
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kSanitizedBuild = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+inline constexpr bool kSanitizedBuild = true;
+#else
+inline constexpr bool kSanitizedBuild = false;
+#endif
+#else
+inline constexpr bool kSanitizedBuild = false;
+#endif
+
+// Cyclone DDS on this host only (CYCLONEDDS_URI): loopback, its peers
+// found by unicast, as tests/support/fastdds_loopback.xml keeps Fast DDS.
+inline constexpr const char* kCycloneLoopback =
+    "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/>"
+    "</Interfaces></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    "<MaxAutoParticipantIndex>32</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers>"
+    "</Discovery></Domain></CycloneDDS>";
+
 // A session simulated by `magdot simulate` in a scratch directory and
 // calibrated like the main job (thermal, iron, bias), with its replay.
 struct CalibratedSession {
