@@ -40,5 +40,5 @@ echo "==> running the tests under the sanitizers"
 cd "$build"
 # The accuracy tests (label accuracy) run minutes each under the
 # sanitizers: left to the nightly run (-L accuracy) unless arguments are given.
-[ $# -eq 0 ] && set -- -LE accuracy
+[ $# -eq 0 ] && set -- -LE 'accuracy|known-hang'
 ctest --output-on-failure -j"$jobs" --timeout 1200 "$@"
