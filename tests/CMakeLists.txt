@@ -1,4 +1,4 @@
-# magdot_test(NAME SOURCES... LIBS libs... [LABELS l...] [DDS]): one GoogleTest
+# magdot_test(NAME SOURCES... LIBS libs... [LABELS label] [DDS]): one GoogleTest
 # binary, registered test by test with CTest. DDS: the tests put Fast DDS
 # participants on this host; they hold the `dds` lock, so no two run at once
 # and their domains can never meet, and their participants keep to loopback
@@ -17,6 +17,7 @@ function(magdot_test name)
     set(lock RESOURCE_LOCK dds
       ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
   endif()
+  # One label: gtest_discover_tests' PROPERTIES splits a list of them.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ${lock} LABELS "${T_LABELS}")
 endfunction()
 
@@ -36,7 +37,7 @@ magdot_test(physics_test
 magdot_test(acquisition_test SOURCES acquisition/simulator_test.cpp LIBS magdot_acquisition)
 magdot_test(tracking_test SOURCES tracking/paper_angles_test.cpp LIBS magdot_tracking magdot_acquisition)
 magdot_test(accuracy_test SOURCES integration/accuracy_test.cpp
-  LIBS magdot_pipeline magdot_acquisition LABELS integration accuracy)
+  LIBS magdot_pipeline magdot_acquisition LABELS accuracy)
 magdot_test(calibration_test SOURCES calibration/calibration_test.cpp LIBS magdot_calibration magdot_acquisition)
 
 # docs/accuracy.md is produced by this script: it must run, and fill every row.

@@ -162,6 +162,9 @@ TEST(Cli, CalibrateLocalizeReplayEval) {
 
 // Issue 4: replay holds no more memory for a recording 37 times longer.
 TEST(Cli, ReplayMemoryStaysFlatWithLength) {
+  // AddressSanitizer keeps freed memory in quarantine (256 MB): resident
+  // memory is then the sanitizer's, and the Release build measures ours.
+  if (test::kSanitizedBuild) GTEST_SKIP() << "memory is measured in the build without sanitizers";
   const std::string dir = test::scratch_dir("cli_replay_mem");
   const std::string rig = test::source_path("config/rigs/elbow.yaml");
   long rss[2];
@@ -184,6 +187,9 @@ TEST(Cli, ReplayMemoryStaysFlatWithLength) {
 
 // Issue 2: a 300 MB recording is summarised with peak memory under 64 MB.
 TEST(Cli, RecordingInfoMemoryStaysFlatOn300MB) {
+  // AddressSanitizer keeps freed memory in quarantine (256 MB): resident
+  // memory is then the sanitizer's, and the Release build measures ours.
+  if (test::kSanitizedBuild) GTEST_SKIP() << "memory is measured in the build without sanitizers";
   const std::string dir = test::scratch_dir("cli_big");
   const std::string path = dir + "/big.csv";
   FILE* f = std::fopen(path.c_str(), "w");

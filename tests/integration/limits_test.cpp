@@ -190,7 +190,7 @@ std::vector<Case> cases() {
       {"a key twice", {hold + "duration_s: 1\nduration_s: 2\n", "duration_s: duplicate key$"}},
   };
   for (const auto& [what, yaml_says] : scenario_cases) {
-    const auto& [yaml, says] = yaml_says;
+    const std::string yaml = yaml_says.first, says = yaml_says.second;
     add("simulate", what,
         [&, yaml](auto d) {
           fs::create_directories(d + "/o");
