@@ -31,10 +31,12 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(idl)
+add_subdirectory(tools/cli)
 add_subdirectory(sdk)
 add_subdirectory(services)
 add_subdirectory(tools/magdot)
 include(cmake/install.cmake)
+include(cmake/package.cmake)
 
 if(MAGDOT_BUILD_TESTS)
   find_package(GTest REQUIRED)

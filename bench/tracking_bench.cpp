@@ -51,7 +51,8 @@ void BM_WarmStartedLocalisation(benchmark::State& state) {
   }
   std::filesystem::remove_all(dir);
   magdot::tracking::LocalizerOptions options;
-  options.octupole = state.range(0) == 1;  // 0: the default (paper's dipole), 1: with the octupole
+  // 0: the default (paper's dipole), 1: with the octupole
+  options.field = state.range(0) == 1 ? magdot::tracking::FieldModel::kOctupole : magdot::tracking::FieldModel::kDipole;
   magdot::tracking::MagnetLocalizer loc(rig.units[1].magnet, options);
   loc.solve(frames[0]);  // the global start, outside the timing
   // The figure is the median over frames: time each solve.

@@ -30,6 +30,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   cyclonedds-dev cyclonedds-tools             # an independent DDS for the interoperability tests
   fastdds-tools                               # the fastdds tool: Discovery Server (docs/services.md)
+  dpkg-dev file lintian debootstrap           # the .deb packages, checked and installed into a fresh Debian
 )
 
 missing=()

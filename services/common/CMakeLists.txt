@@ -14,5 +14,16 @@ add_library(magdot_common STATIC
   recording_info.cpp
   results_csv.cpp
   rig.cpp)
-target_include_directories(magdot_common PUBLIC ${PROJECT_SOURCE_DIR}/services)
+# The IDL's bounds, read from it so that every check against them has one source.
+foreach(bound MAX_ID_LENGTH MAX_SENSORS)
+  file(STRINGS ${PROJECT_SOURCE_DIR}/idl/magdot.idl line REGEX "const unsigned long ${bound} = [0-9]+")
+  string(REGEX MATCH "${bound} = ([0-9]+)" _ "${line}")
+  if(NOT CMAKE_MATCH_1)
+    message(FATAL_ERROR "idl/magdot.idl: no constant ${bound}")
+  endif()
+  set(MAGDOT_${bound} ${CMAKE_MATCH_1})
+endforeach()
+configure_file(build_info.h.in ${PROJECT_BINARY_DIR}/services/common/build_info.h @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/magdot.idl)
+target_include_directories(magdot_common PUBLIC ${PROJECT_SOURCE_DIR}/services ${PROJECT_BINARY_DIR}/services)
 target_link_libraries(magdot_common PUBLIC Eigen3::Eigen yaml-cpp)

@@ -4,6 +4,8 @@
 // naming its file, line and key, never a swap, an overflow or a hang.
 #include <cstddef>
 
+#include "common/build_info.h"
+
 namespace magdot::limits {
 
 inline constexpr long kMaxCsvLineBytes = 1L << 20;  // one line of a CSV file
@@ -13,6 +15,6 @@ inline constexpr int kMaxYamlDepth = 64;            // mappings and lists within
 // calibration recording): one day.
 inline constexpr double kMaxDuration_s = 86400.0;
 inline constexpr long kMaxCycles = 1000000;         // repetitions of one motion segment
-inline constexpr size_t kMaxIdLength = 32;          // every id (SPEC §3), as on the DDS topics
+inline constexpr size_t kMaxIdLength = build_info::kMaxIdLength;  // every id (SPEC §3), as on the DDS topics
 
 }  // namespace magdot::limits

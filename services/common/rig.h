@@ -7,11 +7,12 @@
 #include <vector>
 #include <yaml-cpp/yaml.h>
 
+#include "common/build_info.h"
 #include "common/error.h"
 
 namespace magdot {
 
-constexpr int kMaxSensorsPerUnit = 32;
+constexpr int kMaxSensorsPerUnit = build_info::kMaxSensors;
 
 struct Magnet {
   Eigen::Vector3d position_mm = Eigen::Vector3d::Zero();

@@ -2,4 +2,4 @@
 # to the IDL types, status. Only the service mains and the tools' live verbs
 # link it; the stage libraries stay free of DDS.
 add_library(magdot_dds STATIC convert.cpp node.cpp service.cpp status.cpp)
-target_link_libraries(magdot_dds PUBLIC magdot_client magdot_idl magdot_tracking magdot_common CLI11::CLI11 fastrtps fastcdr)
+target_link_libraries(magdot_dds PUBLIC magdot_client magdot_idl magdot_common CLI11::CLI11 fastrtps fastcdr)

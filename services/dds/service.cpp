@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "common/build_info.h"
 #include "common/error.h"
 #include "dds/node.h"
 #include "dds/service_loop.h"
@@ -10,6 +11,7 @@
 namespace magdot::dds {
 
 void add_service_options(CLI::App& app, ServiceOptions& o) {
+  app.set_version_flag("--version", app.get_name() + " " + build_info::kVersion);
   app.add_option("--domain", o.domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, client::kMaxDomain));
   app.add_option("--wait-subscribers", o.wait_subscribers,
                  "Readers of this service's output to wait for before taking input, so that nothing is "

@@ -10,7 +10,7 @@ target_link_libraries(magdot_tracking PUBLIC magdot_common Ceres::ceres)
 
 # The service over DDS (node/) runs the offline pipeline's TrackingStage, so
 # live and offline give the same numbers; a thin main over it.
-add_library(magdot_tracking_node STATIC node/tracking_service.cpp)
+add_library(magdot_tracking_node STATIC node/tracking_msgs.cpp node/tracking_service.cpp)
 target_link_libraries(magdot_tracking_node PUBLIC magdot_pipeline magdot_dds)
 add_executable(magdot-tracking node/main.cpp)
-target_link_libraries(magdot-tracking PRIVATE magdot_tracking_node)
+target_link_libraries(magdot-tracking PRIVATE magdot_tracking_node magdot_cli)

@@ -136,7 +136,7 @@ std::optional<JointEstimate> JointTracker::update(const std::vector<WeightedRead
       for (const auto& r : *side) active += (r.inv_sigma.array() > 0).count();
       const Magnet& partner = prox ? u2_.magnet : u1_.magnet;
       problem.AddResidualBlock(
-          new UnitResidual(*side, partner, options_.octupole ? partner.octupole_mm2() : 0.0, prox, from.R), nullptr, w,
+          new UnitResidual(*side, partner, options_.field == FieldModel::kOctupole ? partner.octupole_mm2() : 0.0, prox, from.R), nullptr, w,
           t, prox ? g1 : g2);
     }
     if (active < 18) return std::nullopt;

@@ -123,9 +123,9 @@ std::vector<MagnetEstimate> MagnetLocalizer::global_start(const std::vector<Weig
         MagnetEstimate e;
         e.position_mm = p;
         e.moment_dir = sol.head<3>() / size;
-        e.moment_Am2 = opt_.fixed_moment ? magnet_.moment_Am2 : size;
+        e.moment_Am2 = opt_.moment == Moment::kFixed ? magnet_.moment_Am2 : size;
         e.background_uT = sol.tail<3>();
-        if (opt_.fixed_moment) {
+        if (opt_.moment == Moment::kFixed) {
           // The background that best fits the scaled moment, axis by axis.
           Eigen::Vector3d num = Eigen::Vector3d::Zero(), den = Eigen::Vector3d::Zero();
           for (size_t i = 0; i < readings.size(); ++i) {
@@ -169,14 +169,14 @@ MagnetEstimate MagnetLocalizer::refine(const std::vector<WeightedReading>& readi
   double p[3], u[3], g[3];
   Eigen::Map<Eigen::Vector3d>{p} = start.position_mm;
   Eigen::Map<Eigen::Vector3d>{g} = start.background_uT;
-  const double scale = opt_.fixed_moment ? magnet_.moment_Am2 : 1.0;
+  const double scale = opt_.moment == Moment::kFixed ? magnet_.moment_Am2 : 1.0;
   Eigen::Map<Eigen::Vector3d>{u} =
-      opt_.fixed_moment ? start.moment_dir : Eigen::Vector3d(start.moment_dir * (start.moment_Am2 > 0 ? start.moment_Am2 : magnet_.moment_Am2));
+      opt_.moment == Moment::kFixed ? start.moment_dir : Eigen::Vector3d(start.moment_dir * (start.moment_Am2 > 0 ? start.moment_Am2 : magnet_.moment_Am2));
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   problem.AddResidualBlock(new MagnetResidual(readings, scale, octupole()), nullptr, p, u, g);
-  if (opt_.fixed_moment) problem.SetManifold(u, new ceres::SphereManifold<3>());
+  if (opt_.moment == Moment::kFixed) problem.SetManifold(u, new ceres::SphereManifold<3>());
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // tiny, well-conditioned systems
   so.max_num_iterations = opt_.max_iterations;
@@ -214,7 +214,7 @@ MagnetEstimate MagnetLocalizer::refine(const std::vector<WeightedReading>& readi
       if (readings[i].inv_sigma[a] > 0) sq += res[a] * res[a], ++active;
   }
   e.residual_uT = active ? std::sqrt(sq / active) : 0.0;
-  e.dof = active - (opt_.fixed_moment ? 8 : 9);
+  e.dof = active - (opt_.moment == Moment::kFixed ? 8 : 9);
   // 9 × 9 and positive definite whenever the fit is determined (LDLT, not a QR).
   const Eigen::Matrix<double, 9, 9> info = J.transpose() * J;
   const Eigen::Matrix<double, 9, 9> cov = info.ldlt().solve(Eigen::Matrix<double, 9, 9>::Identity());

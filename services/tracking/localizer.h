@@ -34,9 +34,15 @@ struct MagnetEstimate {
   bool global_start = false;   // this frame needed the global search
 };
 
+// The magnet's moment magnitude: the rig's value, or fitted with the rest (paper).
+enum class Moment { kFixed, kFree };
+// The field model of a magnet: the paper's dipole, or with the octupole of the
+// rig's cylinder added.
+enum class FieldModel { kDipole, kOctupole };
+
 struct LocalizerOptions {
-  bool fixed_moment = true;        // moment magnitude from the rig (else free)
-  bool octupole = false;           // add the octupole of the rig's cylinder to the paper's dipole
+  Moment moment = Moment::kFixed;
+  FieldModel field = FieldModel::kDipole;
   double lost_chi2_per_dof = 4.0;  // beyond this the track is lost: start globally
   int max_iterations = 30;
 };
@@ -56,7 +62,7 @@ class MagnetLocalizer {
   MagnetEstimate global_solve(const std::vector<WeightedReading>& readings) const;
   MagnetEstimate refine(const std::vector<WeightedReading>& readings, const MagnetEstimate& start) const;
 
-  double octupole() const { return opt_.octupole ? magnet_.octupole_mm2() : 0.0; }
+  double octupole() const { return opt_.field == FieldModel::kOctupole ? magnet_.octupole_mm2() : 0.0; }
 
   Magnet magnet_;
   LocalizerOptions opt_;

@@ -8,4 +8,4 @@ add_executable(magdot
   rig_verb.cpp
   simulate_verb.cpp
   track_verbs.cpp)
-target_link_libraries(magdot PRIVATE magdot_acquisition magdot_pipeline magdot_calibration magdot_tracking magdot_common magdot_dds CLI11::CLI11)
+target_link_libraries(magdot PRIVATE magdot_acquisition magdot_pipeline magdot_calibration magdot_tracking magdot_common magdot_dds magdot_cli CLI11::CLI11)

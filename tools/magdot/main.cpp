@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "common/build_info.h"
 #include "common/error.h"
 #include "verbs.h"
 
@@ -13,7 +14,7 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"MagDot: drift-free joint-angle tracking with magnets (offline tools)", "magdot"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "magdot 0.1.0");
+  app.set_version_flag("--version", std::string("magdot ") + magdot::build_info::kVersion);
   // A usage error is one line too, as every other refusal.
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return "magdot: " + std::string(e.what()) + " (magdot --help for usage)\n";

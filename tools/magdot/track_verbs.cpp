@@ -6,7 +6,7 @@
 #include "common/error.h"
 #include "common/results_csv.h"
 #include "pipeline/pipeline.h"
-#include "pipeline/tracker_options.h"
+#include "cli/tracker_options.h"
 #include "progress.h"
 #include "tracking/evaluation.h"
 #include "verbs.h"
@@ -19,7 +19,8 @@ namespace {
 
 struct TrackOpts {
   std::string rig, cal, input, out;
-  pipeline::TrackerOptions tracker;
+  tracking::Method method = tracking::Method::kJoint;
+  tracking::LocalizerOptions localizer;
 };
 
 void add_track_options(CLI::App* cmd, TrackOpts& o, const char* out_help, bool with_method) {
@@ -27,7 +28,7 @@ void add_track_options(CLI::App* cmd, TrackOpts& o, const char* out_help, bool w
   cmd->add_option("--cal", o.cal, "Calibration file (magdot calibrate)");
   cmd->add_option("--input", o.input, "Raw recording (session.csv)")->required();
   cmd->add_option("--out", o.out, out_help)->required();
-  pipeline::add_tracker_options(cmd, o.tracker, with_method);
+  cli::add_tracker_options(cmd, o.localizer, with_method ? &o.method : nullptr);
 }
 
 constexpr const char* kUncalibrated = " (no --cal: readings used as recorded, own magnet and offsets included)";
@@ -42,7 +43,7 @@ void add_track_verbs(CLI::App& app) {
     const Rig rig = load_rig(lo->rig);
     std::optional<calibration::Calibration> cal;
     if (!lo->cal.empty()) cal = calibration::load_calibration(lo->cal);
-    Pipeline p(rig, cal ? &*cal : nullptr, tracking::Method::kJoint, lo->tracker.localizer());
+    Pipeline p(rig, cal ? &*cal : nullptr, tracking::Method::kJoint, lo->localizer);
     Progress progress("localize");
     const PipelineCounts c = p.localize(lo->input, lo->out, [&](double f) { progress.update(f); });
     progress.done();
@@ -56,7 +57,7 @@ void add_track_verbs(CLI::App& app) {
     const Rig rig = load_rig(ro->rig);
     std::optional<calibration::Calibration> cal;
     if (!ro->cal.empty()) cal = calibration::load_calibration(ro->cal);
-    Pipeline p(rig, cal ? &*cal : nullptr, ro->tracker.tracking_method(), ro->tracker.localizer());
+    Pipeline p(rig, cal ? &*cal : nullptr, ro->method, ro->localizer);
     Progress progress("replay");
     const PipelineCounts c = p.replay(ro->input, ro->out, [&](double f) { progress.update(f); });
     progress.done();

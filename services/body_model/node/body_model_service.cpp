@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "common/error.h"
+#include "common/limits.h"
 #include "dds/convert.h"
 
 namespace magdot::body_model {
@@ -12,7 +13,8 @@ namespace {
 
 std::string body_id_for(const Rig& rig, const std::string& given) {
   const std::string id = given.empty() ? dds::rig_name(rig) : given;
-  if (id.size() > 32) fail("", 0, "--body", "longer than 32 characters");
+  if (id.size() > limits::kMaxIdLength)
+    fail("", 0, "--body", "longer than " + std::to_string(limits::kMaxIdLength) + " characters");
   return id;
 }
 

@@ -5,8 +5,8 @@
 // TrackingService.
 #include "common/rig.h"
 #include "dds/convert.h"
+#include "cli/tracker_options.h"
 #include "dds/service.h"
-#include "pipeline/tracker_options.h"
 #include "tracking/node/tracking_service.h"
 
 namespace magdot {
@@ -15,7 +15,6 @@ int service_main(int argc, char** argv) {
   CLI::App app{"MagDot tracking service: magdot/calibrated -> magdot/joint_angles, magdot/magnet_pose",
                "magdot-tracking"};
   dds::ServiceOptions so;
-  pipeline::TrackerOptions to;
   std::string rig_path;
   tracking::TrackingServiceOptions o;
   app.add_option("--rig", rig_path, "Rig YAML file")->required()->check(CLI::ExistingFile);
@@ -23,13 +22,11 @@ int service_main(int argc, char** argv) {
                  "Seconds of frame time a unit's frame may arrive behind later frames and still be paired in order; "
                  "the latency paid for order (default 0.25; more when replaying faster than real time)")
       ->check(CLI::NonNegativeNumber);
-  pipeline::add_tracker_options(&app, to, true);
+  cli::add_tracker_options(&app, o.localizer, &o.method);
   dds::add_service_options(app, so);
   return dds::run_service(app, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);
     dds::check_rig_fits(rig);
-    o.method = to.tracking_method();
-    o.localizer = to.localizer();
     tracking::TrackingService service(rig, o, dds::domain_from_env(so.domain));
     dds::wait_for_subscribers(service.output(), so, dds::kJointAnglesTopic);
     dds::run_until_stopped(service, "magdot-tracking");

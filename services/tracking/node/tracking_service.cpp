@@ -4,6 +4,7 @@
 
 #include "common/error.h"
 #include "dds/convert.h"
+#include "tracking/node/tracking_msgs.h"
 
 namespace magdot::tracking {
 namespace {
