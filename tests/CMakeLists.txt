@@ -40,7 +40,10 @@ magdot_test(physics_test
   SOURCES common/dipole_field_test.cpp common/cylinder_field_test.cpp common/multipole_field_test.cpp
   LIBS magdot_common)
 magdot_test(acquisition_test SOURCES acquisition/simulator_test.cpp LIBS magdot_acquisition)
-magdot_test(tracking_test SOURCES tracking/paper_angles_test.cpp LIBS magdot_tracking magdot_acquisition)
+magdot_test(tracking_test
+  SOURCES tracking/paper_angles_test.cpp tracking/magnet_residual_test.cpp tracking/unit_residual_test.cpp
+          tracking/joint_model_test.cpp
+  LIBS magdot_tracking magdot_acquisition)
 magdot_test(accuracy_test SOURCES integration/accuracy_test.cpp
   LIBS magdot_pipeline magdot_acquisition LABELS accuracy)
 magdot_test(calibration_test SOURCES calibration/calibration_test.cpp LIBS magdot_calibration magdot_acquisition)

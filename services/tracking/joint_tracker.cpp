@@ -4,49 +4,11 @@
 
 #include "tracking/joint_model.h"
 #include "tracking/paper_angles.h"
+#include "tracking/solver_options.h"
+#include "tracking/unit_residual.h"
 
 namespace magdot::tracking {
 namespace {
-
-// All sensors of one unit under the joint model, each weighted by 1/σ. The
-// rotation is a right increment ω on the solve's start R0, so the analytic
-// Jacobians of joint_model_field apply through the right Jacobian of SO(3);
-// one block per unit computes the pose once per evaluation.
-class UnitResidual : public ceres::CostFunction {
- public:
-  UnitResidual(const std::vector<WeightedReading>& readings, const Magnet& partner, double octupole_mm2,
-               bool on_proximal, const Eigen::Matrix3d& R0)
-      : readings_(readings), partner_(partner), octupole_(octupole_mm2), on_proximal_(on_proximal), R0_(R0) {
-    set_num_residuals(3 * static_cast<int>(readings.size()));
-    *mutable_parameter_block_sizes() = {3, 3, 3};  // ω, t, background
-  }
-  bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
-    const Eigen::Map<const Eigen::Vector3d> w(x[0]), t(x[1]), g(x[2]);
-    const Pose pose{R0_ * rot_vec(w), t};
-    const Eigen::Matrix3d Jw = jac && jac[0] ? right_jacobian(w) : Eigen::Matrix3d::Identity();
-    using RowMajor = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-    Eigen::Matrix3d Jr, Jt;
-    for (size_t i = 0; i < readings_.size(); ++i) {
-      const WeightedReading& r = readings_[i];
-      const Eigen::Vector3d b =
-          joint_model_field(partner_, octupole_, on_proximal_, pose, r.sensor_mm, jac ? &Jr : nullptr, jac ? &Jt : nullptr);
-      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} = (b + g - r.b_uT).cwiseProduct(r.inv_sigma);
-      if (!jac) continue;
-      const auto W = r.inv_sigma.asDiagonal();
-      if (jac[0]) Eigen::Map<RowMajor>{jac[0] + 9 * i} = W * Jr * Jw;
-      if (jac[1]) Eigen::Map<RowMajor>{jac[1] + 9 * i} = W * Jt;
-      if (jac[2]) Eigen::Map<RowMajor>{jac[2] + 9 * i} = W * Eigen::Matrix3d::Identity();
-    }
-    return true;
-  }
-
- private:
-  const std::vector<WeightedReading>& readings_;
-  const Magnet& partner_;
-  double octupole_;
-  bool on_proximal_;
-  Eigen::Matrix3d R0_;
-};
 
 // A frame is flagged when its χ² lies beyond what noise alone gives in one
 // frame of a thousand.
@@ -101,72 +63,14 @@ std::optional<JointEstimate> JointTracker::update(const std::vector<WeightedRead
                                                   const std::vector<WeightedReading>& d) {
   JointEstimate e;
   if (saturated(p) || saturated(d)) e.quality |= kQualitySaturated;
-  if (method_ == Method::kPaper) {
-    const auto pose = initial_pose(p, d, e);
-    if (!pose) return std::nullopt;
-    e.s2_in_s1 = *pose;
-    const double chi = e.seen_by_proximal->chi2 + e.seen_by_distal->chi2;
-    const int dof = e.seen_by_proximal->dof + e.seen_by_distal->dof;
-    e.chi2_per_dof = dof > 0 ? chi / dof : 0.0;
-    if (dof > 0 && chi > chi2_quantile(dof, kResidualConfidence)) e.quality |= kQualityResidual;
-    e.sigma = joint_angle_crlb(u1_, u2_, joint_, e.s2_in_s1, model_);
-    return e;
-  }
+  if (method_ == Method::kPaper) return paper_update(p, d, e);
   std::optional<Pose> start = previous_;
   if (!start) {
     start = initial_pose(p, d, e);
     if (!start) return std::nullopt;
   }
-  // A solve from `start`; a lost track (χ² beyond the noise) is started once
-  // more from the two localisations, and the better of the two kept.
-  struct Solved {
-    Pose pose;
-    Eigen::Vector3d g1, g2;
-    double chi2_per_dof;
-    int dof;
-  };
-  auto solve = [&](const Pose& from, const Eigen::Vector3d& g1_0, const Eigen::Vector3d& g2_0) -> std::optional<Solved> {
-    double w[3] = {0, 0, 0};
-    double t[3] = {from.t.x(), from.t.y(), from.t.z()};
-    double g1[3] = {g1_0.x(), g1_0.y(), g1_0.z()}, g2[3] = {g2_0.x(), g2_0.y(), g2_0.z()};
-    ceres::Problem problem;
-    int active = 0;
-    for (const auto* side : {&p, &d}) {
-      const bool prox = side == &p;
-      for (const auto& r : *side) active += (r.inv_sigma.array() > 0).count();
-      const Magnet& partner = prox ? u2_.magnet : u1_.magnet;
-      problem.AddResidualBlock(
-          new UnitResidual(*side, partner, options_.field == FieldModel::kOctupole ? partner.octupole_mm2() : 0.0, prox, from.R), nullptr, w,
-          t, prox ? g1 : g2);
-    }
-    if (active < 18) return std::nullopt;
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // tiny, well-conditioned systems
-    so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-    so.max_num_iterations = options_.max_iterations;
-    so.logging_type = ceres::SILENT;
-    // Warm starts are within a frame's motion: a few steps reach the noise
-    // floor, and tighter tolerances only spend time.
-    so.function_tolerance = 1e-8;
-    so.parameter_tolerance = 1e-8;
-    ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    const int dof = active - 12;
-    return Solved{{from.R * rot_vec(Eigen::Vector3d(w[0], w[1], w[2])), Eigen::Vector3d(t[0], t[1], t[2])},
-                  Eigen::Vector3d(g1[0], g1[1], g1[2]), Eigen::Vector3d(g2[0], g2[1], g2[2]),
-                  dof > 0 ? 2.0 * summary.final_cost / dof : 0.0, dof};
-  };
-  std::optional<Solved> best = solve(*start, g1_, g2_);
+  const std::optional<PoseSolve> best = solve_with_restart(p, d, *start, e);
   if (!best) return std::nullopt;
-  if (best->chi2_per_dof > options_.lost_chi2_per_dof && previous_) {
-    loc1_.reset();
-    loc2_.reset();
-    if (const auto again = initial_pose(p, d, e)) {
-      e.quality |= kQualityRestarted;
-      const auto retry = solve(*again, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
-      if (retry && retry->chi2_per_dof < best->chi2_per_dof) best = retry;
-    }
-  }
   e.s2_in_s1 = best->pose;
   e.chi2_per_dof = best->chi2_per_dof;
   g1_ = best->g1;
@@ -176,34 +80,99 @@ std::optional<JointEstimate> JointTracker::update(const std::vector<WeightedRead
   previous_ = e.s2_in_s1;
   e.angles = joint_angles(joint_, e.s2_in_s1.R);
   e.sigma = joint_angle_crlb(u1_, u2_, joint_, e.s2_in_s1, model_);
-  if (reference_) {
-    // Δ = (g1 + E1) − R12 (g2 + E2), zero for a uniform field; its covariance
-    // from the rotation's and the backgrounds' (the bias references count as
-    // exact): δΔ = R [E2']× δω + δg1 − R δg2, with E2' = g2 + E2.
-    const Eigen::Matrix3d& R = e.s2_in_s1.R;
-    const Eigen::Vector3d field2 = g2_ + reference_->second;
-    const Eigen::Vector3d delta = (g1_ + reference_->first) - R * field2;
-    Eigen::Matrix<double, 3, 12> A = Eigen::Matrix<double, 3, 12>::Zero();
-    A.block<3, 3>(0, 0) = R * skew(field2);
-    A.block<3, 3>(0, 6).setIdentity();
-    A.block<3, 3>(0, 9) = -R;
-    const Eigen::Matrix3d C = A * e.sigma.covariance * A.transpose();
-    e.field_mismatch_uT = delta.norm();
-    // One frame alone, and the last kInterferenceWindow frames together: a
-    // magnet that stays near shows in their sum long before every single
-    // frame exceeds its own quantile.
-    const double stat = delta.dot(C.ldlt().solve(delta));
-    window_.push_back(stat);
-    window_sum_ += stat;
-    if (window_.size() > kInterferenceWindow) {
-      window_sum_ -= window_.front();
-      window_.pop_front();
-    }
-    const int dof = 3 * static_cast<int>(window_.size());
-    if (stat > chi2_quantile(3, kResidualConfidence) || window_sum_ > chi2_quantile(dof, kWindowConfidence))
-      e.quality |= kQualityInterference;
-  }
+  if (reference_) test_uniform_field(e);
   return e;
+}
+
+std::optional<JointEstimate> JointTracker::paper_update(const std::vector<WeightedReading>& p,
+                                                        const std::vector<WeightedReading>& d, JointEstimate& e) {
+  const auto pose = initial_pose(p, d, e);
+  if (!pose) return std::nullopt;
+  e.s2_in_s1 = *pose;
+  const double chi = e.seen_by_proximal->chi2 + e.seen_by_distal->chi2;
+  const int dof = e.seen_by_proximal->dof + e.seen_by_distal->dof;
+  e.chi2_per_dof = dof > 0 ? chi / dof : 0.0;
+  if (dof > 0 && chi > chi2_quantile(dof, kResidualConfidence)) e.quality |= kQualityResidual;
+  e.sigma = joint_angle_crlb(u1_, u2_, joint_, e.s2_in_s1, model_);
+  return e;
+}
+
+std::optional<JointTracker::PoseSolve> JointTracker::solve_pose(const std::vector<WeightedReading>& p,
+                                                                const std::vector<WeightedReading>& d,
+                                                                const Pose& from, const Eigen::Vector3d& g1_0,
+                                                                const Eigen::Vector3d& g2_0) const {
+  double w[3] = {0, 0, 0};
+  double t[3] = {from.t.x(), from.t.y(), from.t.z()};
+  double g1[3] = {g1_0.x(), g1_0.y(), g1_0.z()}, g2[3] = {g2_0.x(), g2_0.y(), g2_0.z()};
+  ceres::Problem problem;
+  int active = 0;
+  for (const auto* side : {&p, &d}) {
+    const bool prox = side == &p;
+    for (const auto& r : *side) active += (r.inv_sigma.array() > 0).count();
+    const Magnet& partner = prox ? u2_.magnet : u1_.magnet;
+    const double octupole = options_.field == FieldModel::kOctupole ? partner.octupole_mm2() : 0.0;
+    problem.AddResidualBlock(new UnitResidual(*side, partner, octupole, prox, from.R), nullptr, w, t,
+                             prox ? g1 : g2);
+  }
+  if (active < 18) return std::nullopt;
+  ceres::Solver::Options so = small_problem_options(options_.max_iterations);
+  // Warm starts are within a frame's motion: a few steps reach the noise
+  // floor, and tighter tolerances only spend time.
+  so.function_tolerance = 1e-8;
+  so.parameter_tolerance = 1e-8;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  const int dof = active - 12;
+  return PoseSolve{{from.R * rot_vec(Eigen::Vector3d(w[0], w[1], w[2])), Eigen::Vector3d(t[0], t[1], t[2])},
+                   Eigen::Vector3d(g1[0], g1[1], g1[2]), Eigen::Vector3d(g2[0], g2[1], g2[2]),
+                   dof > 0 ? 2.0 * summary.final_cost / dof : 0.0, dof};
+}
+
+std::optional<JointTracker::PoseSolve> JointTracker::solve_with_restart(const std::vector<WeightedReading>& p,
+                                                                        const std::vector<WeightedReading>& d,
+                                                                        const Pose& start, JointEstimate& e) {
+  std::optional<PoseSolve> best = solve_pose(p, d, start, g1_, g2_);
+  if (!best) return std::nullopt;
+  // A lost track (χ² beyond the noise) is started once more from the two
+  // localisations, and the better of the two kept.
+  if (best->chi2_per_dof > options_.lost_chi2_per_dof && previous_) {
+    loc1_.reset();
+    loc2_.reset();
+    if (const auto again = initial_pose(p, d, e)) {
+      e.quality |= kQualityRestarted;
+      const auto retry = solve_pose(p, d, *again, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+      if (retry && retry->chi2_per_dof < best->chi2_per_dof) best = retry;
+    }
+  }
+  return best;
+}
+
+void JointTracker::test_uniform_field(JointEstimate& e) {
+  // Δ = (g1 + E1) − R12 (g2 + E2), zero for a uniform field; its covariance
+  // from the rotation's and the backgrounds' (the bias references count as
+  // exact): δΔ = R [E2']× δω + δg1 − R δg2, with E2' = g2 + E2.
+  const Eigen::Matrix3d& R = e.s2_in_s1.R;
+  const Eigen::Vector3d field2 = g2_ + reference_->second;
+  const Eigen::Vector3d delta = (g1_ + reference_->first) - R * field2;
+  Eigen::Matrix<double, 3, 12> A = Eigen::Matrix<double, 3, 12>::Zero();
+  A.block<3, 3>(0, 0) = R * skew(field2);
+  A.block<3, 3>(0, 6).setIdentity();
+  A.block<3, 3>(0, 9) = -R;
+  const Eigen::Matrix3d C = A * e.sigma.covariance * A.transpose();
+  e.field_mismatch_uT = delta.norm();
+  // One frame alone, and the last kInterferenceWindow frames together: a
+  // magnet that stays near shows in their sum long before every single
+  // frame exceeds its own quantile.
+  const double stat = delta.dot(C.ldlt().solve(delta));
+  window_.push_back(stat);
+  window_sum_ += stat;
+  if (window_.size() > kInterferenceWindow) {
+    window_sum_ -= window_.front();
+    window_.pop_front();
+  }
+  const int dof = 3 * static_cast<int>(window_.size());
+  if (stat > chi2_quantile(3, kResidualConfidence) || window_sum_ > chi2_quantile(dof, kWindowConfidence))
+    e.quality |= kQualityInterference;
 }
 
 }  // namespace magdot::tracking

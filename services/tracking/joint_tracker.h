@@ -54,8 +54,31 @@ class JointTracker {
                                       const std::vector<WeightedReading>& distal);
 
  private:
+  // One joint-model solve's result.
+  struct PoseSolve {
+    Pose pose;
+    Eigen::Vector3d g1, g2;  // the units' backgrounds
+    double chi2_per_dof;
+    int dof;
+  };
+
+  // The pose by the paper's construction from the two localisations (and,
+  // for Method::kPaper, the angles).
   std::optional<Pose> initial_pose(const std::vector<WeightedReading>& proximal,
                                    const std::vector<WeightedReading>& distal, JointEstimate& e);
+  // Method::kPaper: the two localisations are the estimate.
+  std::optional<JointEstimate> paper_update(const std::vector<WeightedReading>& proximal,
+                                            const std::vector<WeightedReading>& distal, JointEstimate& e);
+  // The joint model's maximum-likelihood solve from `from` and the backgrounds g1_0, g2_0.
+  std::optional<PoseSolve> solve_pose(const std::vector<WeightedReading>& proximal,
+                                      const std::vector<WeightedReading>& distal, const Pose& from,
+                                      const Eigen::Vector3d& g1_0, const Eigen::Vector3d& g2_0) const;
+  // solve_pose from `start`, and once more from fresh localisations when the track was lost.
+  std::optional<PoseSolve> solve_with_restart(const std::vector<WeightedReading>& proximal,
+                                              const std::vector<WeightedReading>& distal, const Pose& start,
+                                              JointEstimate& e);
+  // The uniform-field test against the bias references: flags kQualityInterference.
+  void test_uniform_field(JointEstimate& e);
 
   const Joint& joint_;
   const Unit& u1_;

@@ -9,6 +9,8 @@
 
 #include "common/physics/dipole_field.h"
 #include "common/physics/multipole_field.h"
+#include "tracking/magnet_residual.h"
+#include "tracking/solver_options.h"
 
 namespace magdot::tracking {
 
@@ -16,41 +18,6 @@ using physics::DipoleField;
 using physics::MultipoleField;
 
 namespace {
-
-// The weighted residuals (field(p, s·u) + g − B) / σ of all sensors of the
-// unit, the field a dipole (Eq. 12–13) or dipole and octupole, with analytic
-// Jacobians. `scale` is the fixed moment magnitude, or 1 when the moment
-// vector itself is the parameter.
-class MagnetResidual : public ceres::CostFunction {
- public:
-  MagnetResidual(const std::vector<WeightedReading>& readings, double scale, double octupole_mm2)
-      : readings_(readings), scale_(scale), octupole_(octupole_mm2) {
-    set_num_residuals(3 * static_cast<int>(readings.size()));
-    *mutable_parameter_block_sizes() = {3, 3, 3};  // position, moment (direction), background
-  }
-  bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
-    const Eigen::Map<const Eigen::Vector3d> p(x[0]), u(x[1]), g(x[2]);
-    using RowMajor = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-    Eigen::Matrix3d Jp, Jm;
-    for (size_t i = 0; i < readings_.size(); ++i) {
-      const WeightedReading& r = readings_[i];
-      const Eigen::Vector3d b =
-          MultipoleField::field(p, scale_ * u, r.sensor_mm, octupole_, jac ? &Jp : nullptr, jac ? &Jm : nullptr);
-      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} = (b + g - r.b_uT).cwiseProduct(r.inv_sigma);
-      if (!jac) continue;
-      const auto W = r.inv_sigma.asDiagonal();
-      if (jac[0]) Eigen::Map<RowMajor>{jac[0] + 9 * i} = W * Jp;
-      if (jac[1]) Eigen::Map<RowMajor>{jac[1] + 9 * i} = W * (scale_ * Jm);
-      if (jac[2]) Eigen::Map<RowMajor>{jac[2] + 9 * i} = W * Eigen::Matrix3d::Identity();
-    }
-    return true;
-  }
-
- private:
-  const std::vector<WeightedReading>& readings_;
-  double scale_;
-  double octupole_;
-};
 
 constexpr size_t kGlobalCandidates = 4;
 // A partner magnet further than this from the unit is no solution.
@@ -170,20 +137,15 @@ MagnetEstimate MagnetLocalizer::refine(const std::vector<WeightedReading>& readi
   Eigen::Map<Eigen::Vector3d>{p} = start.position_mm;
   Eigen::Map<Eigen::Vector3d>{g} = start.background_uT;
   const double scale = opt_.moment == Moment::kFixed ? magnet_.moment_Am2 : 1.0;
+  const double start_size = start.moment_Am2 > 0 ? start.moment_Am2 : magnet_.moment_Am2;
   Eigen::Map<Eigen::Vector3d>{u} =
-      opt_.moment == Moment::kFixed ? start.moment_dir : Eigen::Vector3d(start.moment_dir * (start.moment_Am2 > 0 ? start.moment_Am2 : magnet_.moment_Am2));
+      opt_.moment == Moment::kFixed ? start.moment_dir : Eigen::Vector3d(start.moment_dir * start_size);
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   problem.AddResidualBlock(new MagnetResidual(readings, scale, octupole()), nullptr, p, u, g);
   if (opt_.moment == Moment::kFixed) problem.SetManifold(u, new ceres::SphereManifold<3>());
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // tiny, well-conditioned systems
-  so.max_num_iterations = opt_.max_iterations;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.logging_type = ceres::SILENT;
-  so.num_threads = 1;
+  const ceres::Solver::Options so = small_problem_options(opt_.max_iterations);
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
 

@@ -10,15 +10,9 @@
 #include "common/recording.h"
 #include "common/rig.h"
 #include "common/sensor_model.h"
+#include "tracking/weighted_reading.h"
 
 namespace magdot::tracking {
-
-// One calibrated reading with the weight of each axis (1/σ, 0 when clipped).
-struct WeightedReading {
-  Eigen::Vector3d sensor_mm;
-  Eigen::Vector3d b_uT;
-  Eigen::Vector3d inv_sigma;
-};
 
 struct MagnetEstimate {
   Eigen::Vector3d position_mm = Eigen::Vector3d::Zero();
