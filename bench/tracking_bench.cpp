@@ -7,7 +7,9 @@
 #include <filesystem>
 
 #include "acquisition/sim/simulator.h"
-#include "calibration/thermal_calibration.h"
+#include "calibration/bias_fit.h"
+#include "calibration/frame_corrector.h"
+#include "calibration/thermal_fit.h"
 #include "pipeline/pipeline.h"
 #include "common/physics/dipole_field.h"
 #include "common/recording.h"

@@ -46,7 +46,7 @@ magdot_test(tracking_test
   LIBS magdot_tracking magdot_acquisition)
 magdot_test(accuracy_test SOURCES integration/accuracy_test.cpp
   LIBS magdot_pipeline magdot_acquisition LABELS accuracy)
-magdot_test(calibration_test SOURCES calibration/calibration_test.cpp LIBS magdot_calibration magdot_acquisition)
+magdot_test(calibration_test SOURCES calibration/calibration_test.cpp calibration/fitters_test.cpp LIBS magdot_calibration magdot_acquisition)
 
 # docs/accuracy.md is produced by this script: it must run, and fill every row.
 add_test(NAME AccuracyTableScript

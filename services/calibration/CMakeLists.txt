@@ -1,8 +1,10 @@
 # Calibration: thermal (Sec. 3.4), bias (Sec. 3.3.1), iron; the calibration file.
 add_library(magdot_calibration STATIC
+  bias_fit.cpp
   calibration_file.cpp
+  frame_corrector.cpp
   iron_calibration.cpp
-  thermal_calibration.cpp)
+  thermal_fit.cpp)
 target_link_libraries(magdot_calibration PUBLIC magdot_common)
 
 # The service over DDS (node/), a thin main over it.

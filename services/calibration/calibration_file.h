@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/rig.h"
+#include "common/sensor_model.h"
 
 namespace magdot::calibration {
 
@@ -16,7 +17,7 @@ constexpr int kCalibrationVersion = 1;
 struct UnitCalibration {
   // Sec. 3.4, Eq. 15: B_corr = B_raw (1 + k (T − T_ref)), k per sensor and axis.
   std::optional<std::vector<Eigen::Vector3d>> k_per_C;
-  double t_ref_C = 35.0;
+  double t_ref_C = kThermalReference_C;
   // Sec. 3.3.1: the thermally corrected field of the unit alone (its own
   // magnet, offsets and the background G0), removed from every reading.
   std::optional<std::vector<Eigen::Vector3d>> bias_uT;

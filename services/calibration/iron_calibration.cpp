@@ -4,7 +4,7 @@
 #include <cmath>
 #include <map>
 
-#include "calibration/thermal_calibration.h"
+#include "calibration/frame_corrector.h"
 #include "common/error.h"
 #include "common/recording.h"
 
@@ -17,7 +17,6 @@ namespace {
 struct EllipsoidFit {
   Eigen::Matrix<double, 9, 9> A = Eigen::Matrix<double, 9, 9>::Zero();
   Eigen::Matrix<double, 9, 1> b = Eigen::Matrix<double, 9, 1>::Zero();
-  std::vector<Eigen::Vector3d> points;
 };
 
 Eigen::Matrix<double, 9, 1> row(const Eigen::Vector3d& p) {
@@ -29,38 +28,38 @@ Eigen::Matrix<double, 9, 1> row(const Eigen::Vector3d& p) {
 
 }  // namespace
 
-void fit_iron(const Rig& rig, const std::string& recording, Calibration& cal) {
-  RawRecordingReader reader(recording, &rig);
-  // The iron fit works on thermally corrected readings, bias not removed.
-  Calibration thermal_only = cal;
-  for (auto& [id, u] : thermal_only.units) u.bias_uT.reset(), u.soft_iron.reset();
-  const FrameCorrector thermal(rig, &thermal_only);
-  std::map<std::string, std::vector<EllipsoidFit>> fits;
-  UnitFrame f;
-  while (reader.next(f)) {
-    if (thermal_only.units.count(f.unit)) thermal.apply(f);
-    auto& uf = fits[f.unit];
-    uf.resize(rig.find_unit(f.unit)->sensors_mm.size());
-    for (const auto& r : f.readings) uf[r.sensor].points.push_back(r.b_uT);
-  }
-  if (fits.empty()) fail(recording, 0, "", "no frames in the iron recording");
-  for (auto& [unit, uf] : fits) {
+IronFit::IronFit(const Rig& rig, const Calibration& cal) : rig_(rig), thermal_only_(cal), thermal_(rig, &thermal_only_) {
+  for (auto& [id, u] : thermal_only_.units) u.bias_uT.reset(), u.soft_iron.reset();
+}
+
+void IronFit::add(const UnitFrame& raw) {
+  UnitFrame f = raw;
+  if (thermal_only_.units.count(f.unit)) thermal_.apply(f);
+  auto& uf = points_[f.unit];
+  uf.resize(rig_.find_unit(f.unit)->sensors_mm.size());
+  for (const auto& r : f.readings) uf[r.sensor].push_back(r.b_uT);
+}
+
+void IronFit::finish(Calibration& cal, const std::string& source) const {
+  if (points_.empty()) fail(source, 0, "", "no frames in the iron source");
+  for (const auto& [unit, uf] : points_) {
     std::vector<Eigen::Matrix3d> soft(uf.size());
     std::vector<Eigen::Vector3d> hard(uf.size());
     double sum2 = 0;
     long n = 0;
     for (size_t s = 0; s < uf.size(); ++s) {
-      auto& fit = uf[s];
-      if (fit.points.size() < 30)
-        fail(recording, 0, "unit " + unit, "sensor " + std::to_string(s) + " has too few readings for an iron fit");
+      const std::vector<Eigen::Vector3d>& points = uf[s];
+      EllipsoidFit fit;
+      if (points.size() < 30)
+        fail(source, 0, "unit " + unit, "sensor " + std::to_string(s) + " has too few readings for an iron fit");
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-      for (const auto& p : fit.points) mean += p;
-      mean /= fit.points.size();
+      for (const auto& p : points) mean += p;
+      mean /= points.size();
       // Scale to a unit-sized cloud for conditioning.
       double scale = 0;
-      for (const auto& p : fit.points) scale = std::max(scale, (p - mean).norm());
-      if (!(scale > 0)) fail(recording, 0, "unit " + unit, "readings do not change: the unit was not turned");
-      for (const auto& p : fit.points) {
+      for (const auto& p : points) scale = std::max(scale, (p - mean).norm());
+      if (!(scale > 0)) fail(source, 0, "unit " + unit, "readings do not change: the unit was not turned");
+      for (const auto& p : points) {
         const auto r = row((p - mean) / scale);
         fit.A += r * r.transpose();
         fit.b += r;
@@ -70,7 +69,7 @@ void fit_iron(const Rig& rig, const std::string& recording, Calibration& cal) {
       Q << w[0], w[3], w[4], w[3], w[1], w[5], w[4], w[5], w[2];
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Q);
       if (eig.info() != Eigen::Success || eig.eigenvalues().minCoeff() <= 0)
-        fail(recording, 0, "unit " + unit,
+        fail(source, 0, "unit " + unit,
              "sensor " + std::to_string(s) + ": readings do not lie on an ellipsoid (turn the unit through all directions)");
       const Eigen::Vector3d centre_n = -Q.ldlt().solve(w.tail<3>());
       // (x − c)ᵀ Q (x − c) = 1 + cᵀ Q c in the scaled coordinates.
@@ -78,7 +77,7 @@ void fit_iron(const Rig& rig, const std::string& recording, Calibration& cal) {
       const Eigen::Matrix3d M = Q / k;
       const double spread = eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff();
       if (spread > 4.0)
-        fail(recording, 0, "unit " + unit,
+        fail(source, 0, "unit " + unit,
              "sensor " + std::to_string(s) + ": the fitted ellipsoid is implausibly flat (axis ratio " +
                  std::to_string(std::sqrt(spread)).substr(0, 5) + "); the unit was not turned enough");
       // S = M^½ normalised to determinant 1, so |S (x − c)| is the same for all x.
@@ -88,9 +87,9 @@ void fit_iron(const Rig& rig, const std::string& recording, Calibration& cal) {
       soft[s] = S;
       hard[s] = mean + scale * centre_n;
       double radius = 0;
-      for (const auto& p : fit.points) radius += (S * (p - hard[s])).norm();
-      radius /= fit.points.size();
-      for (const auto& p : fit.points) {
+      for (const auto& p : points) radius += (S * (p - hard[s])).norm();
+      radius /= points.size();
+      for (const auto& p : points) {
         const double e = (S * (p - hard[s])).norm() / radius - 1.0;
         sum2 += e * e;
         ++n;
@@ -101,6 +100,12 @@ void fit_iron(const Rig& rig, const std::string& recording, Calibration& cal) {
     u.hard_iron_uT = hard;
     u.iron_fit_rms_pct = 100.0 * std::sqrt(sum2 / n);
   }
+}
+
+void fit_iron(const Rig& rig, const std::string& recording, Calibration& cal) {
+  IronFit fit(rig, cal);
+  for_each_frame(recording, &rig, [&](const UnitFrame& f) { fit.add(f); });
+  fit.finish(cal, recording);
 }
 
 }  // namespace magdot::calibration

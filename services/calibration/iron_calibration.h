@@ -1,14 +1,42 @@
 #pragma once
 // Hard- and soft-iron calibration: per sensor, the ellipsoid that the
 // (thermally corrected) readings of a unit turned about in a uniform field
-// lie on, and the map that turns it into a sphere.
+// lie on, and the map that turns it into a sphere. Fed frame by frame: from
+// a recording (fit_iron) or a live stream alike.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
 #include "calibration/calibration_file.h"
+#include "calibration/frame_corrector.h"
+#include "common/recording.h"
 #include "common/rig.h"
 
 namespace magdot::calibration {
 
-// Fits every unit of an iron recording (SPEC §4 format). Refuses, naming the
-// unit, a recording that does not turn the unit enough to fix an ellipsoid.
+class IronFit {
+ public:
+  // `cal`: the thermal calibration the readings are corrected with (its
+  // bias and iron are not applied); copied.
+  IronFit(const Rig& rig, const Calibration& cal);
+  IronFit(const IronFit&) = delete;
+  IronFit& operator=(const IronFit&) = delete;
+  void add(const UnitFrame& raw);
+  // Sets soft_iron, hard_iron_uT and iron_fit_rms_pct of every unit added.
+  // Refuses (Error naming `source` and the unit) no frames, or frames that
+  // do not turn the unit enough to fix an ellipsoid.
+  void finish(Calibration& cal, const std::string& source) const;
+
+ private:
+  const Rig& rig_;
+  Calibration thermal_only_;
+  FrameCorrector thermal_;  // corrects with thermal_only_
+  std::map<std::string, std::vector<std::vector<Eigen::Vector3d>>> points_;  // unit → sensor → readings
+};
+
+// The fit over a whole raw recording (SPEC §4 format).
 void fit_iron(const Rig& rig, const std::string& recording, Calibration& cal);
 
 }  // namespace magdot::calibration

@@ -104,4 +104,10 @@ void RawRecordingWriter::write(const UnitFrame& frame) {
   }
 }
 
+void for_each_frame(const std::string& path, const Rig* rig, const std::function<void(const UnitFrame&)>& take) {
+  RawRecordingReader reader(path, rig);
+  UnitFrame f;
+  while (reader.next(f)) take(f);
+}
+
 }  // namespace magdot

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -63,6 +64,10 @@ class RawRecordingReader {
   long rows_ = 0;
   bool eof_ = false;
 };
+
+// Every frame of a raw recording, in time order, to `take` (what the
+// calibration fitters of a file are fed with).
+void for_each_frame(const std::string& path, const Rig* rig, const std::function<void(const UnitFrame&)>& take);
 
 class RawRecordingWriter {
  public:

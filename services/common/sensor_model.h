@@ -7,12 +7,16 @@
 
 namespace magdot {
 
+// SPEC §1: T_ref of B_corr = B_raw (1 + k (T − T_ref)); also the room the
+// simulator's recordings are made at unless a scenario says otherwise.
+inline constexpr double kThermalReference_C = 35.0;
+
 struct SensorModel {
   Eigen::Vector3d resolution_uT{0.150, 0.150, 0.242};  // per LSB
   Eigen::Vector3d range_uT{4920.0, 4920.0, 7930.0};    // readings clip here
   double noise_floor_uT = 0.4;                         // σ = floor + slope·|B|, per axis
   double noise_slope = 0.002;
-  double t_ref_C = 35.0;  // thermal reference of B_corr = B_raw (1 + k (T − T_ref))
+  double t_ref_C = kThermalReference_C;
 
   double sigma_uT(double field_magnitude_uT) const {
     return noise_floor_uT + noise_slope * field_magnitude_uT;

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "calibration/calibration_file.h"
-#include "calibration/thermal_calibration.h"
+#include "calibration/frame_corrector.h"
 #include "common/csv.h"
 #include "common/recording.h"
 #include "common/rig.h"

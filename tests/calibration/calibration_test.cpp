@@ -1,5 +1,7 @@
 #include "calibration/iron_calibration.h"
-#include "calibration/thermal_calibration.h"
+#include "calibration/bias_fit.h"
+#include "calibration/frame_corrector.h"
+#include "calibration/thermal_fit.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

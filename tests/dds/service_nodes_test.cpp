@@ -17,7 +17,7 @@
 #include "acquisition/sim/simulator.h"
 #include "body_model/node/body_model_service.h"
 #include "calibration/node/calibration_service.h"
-#include "calibration/thermal_calibration.h"
+#include "calibration/frame_corrector.h"
 #include "common/rig.h"
 #include "dds/convert.h"
 #include "dds/node.h"

@@ -7,7 +7,9 @@
 
 #include "calibration/calibration_file.h"
 #include "calibration/iron_calibration.h"
-#include "calibration/thermal_calibration.h"
+#include "calibration/bias_fit.h"
+#include "calibration/frame_corrector.h"
+#include "calibration/thermal_fit.h"
 #include "common/error.h"
 #include "pipeline/pipeline.h"
 #include "verbs.h"

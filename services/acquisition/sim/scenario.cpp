@@ -76,7 +76,7 @@ TemperatureProfile parse_temperature(const YamlContext& y, const YAML::Node& n, 
   const std::string prof = n["profile"] ? y.string(n["profile"], k + ".profile") : "constant";
   if (prof == "constant") {
     t.kind = TemperatureProfile::Kind::kConstant;
-    t.from_C = t.to_C = y.number_or(n, "value_C", k + ".value_C", 35.0);
+    t.from_C = t.to_C = y.number_or(n, "value_C", k + ".value_C", kThermalReference_C);
   } else if (prof == "ramp" || prof == "warmup") {
     t.kind = prof == "ramp" ? TemperatureProfile::Kind::kRamp : TemperatureProfile::Kind::kWarmup;
     t.from_C = y.number(y.child(n, "from_C", k + ".from_C"), k + ".from_C");

@@ -9,13 +9,14 @@
 #include "common/kinematics.h"
 #include "acquisition/sim/motion.h"
 #include "common/rig.h"
+#include "common/sensor_model.h"
 
 namespace magdot::sim {
 
 struct TemperatureProfile {
   enum class Kind { kConstant, kRamp, kWarmup } kind = Kind::kConstant;
-  double from_C = 35.0;  // constant value, or start of ramp / warm-up
-  double to_C = 35.0;
+  double from_C = kThermalReference_C;  // constant value, or start of ramp / warm-up
+  double to_C = kThermalReference_C;
   double start_s = 0.0;
   double duration_s = 0.0;  // ramp length
   double tau_s = 300.0;     // warm-up time constant
@@ -87,7 +88,7 @@ struct Scenario {
   std::vector<IronObject> iron;
   RoomMotion room;
   // Calibration recordings written beside the session.
-  double bias_s = 10.0, bias_temp_C = 35.0;
+  double bias_s = 10.0, bias_temp_C = kThermalReference_C;
   double thermal_s = 600.0, thermal_from_C = 20.0, thermal_to_C = 40.0;
   double iron_s = 300.0;
 };

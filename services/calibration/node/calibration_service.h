@@ -7,7 +7,7 @@
 #include <string>
 
 #include "calibration/calibration_file.h"
-#include "calibration/thermal_calibration.h"
+#include "calibration/frame_corrector.h"
 #include "common/rig.h"
 #include "dds/service_loop.h"
 #include "dds/status.h"

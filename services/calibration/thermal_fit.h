@@ -1,0 +1,49 @@
+#pragma once
+// Thermal calibration (MagDot paper Sec. 3.4, Eq. 14–15), fed frame by
+// frame: from a recording (fit_thermal) or a live stream alike.
+#include <array>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "calibration/calibration_file.h"
+#include "common/recording.h"
+#include "common/rig.h"
+#include "common/sensor_model.h"
+
+namespace magdot::calibration {
+
+constexpr double kMinThermalSpan_C = 3.0;
+
+// Per sensor and axis, fits k and the constant field c of
+// B_raw (1 + k (T − T_ref)) = c by linear least squares over raw frames of
+// stationary units whose temperature changes.
+class ThermalFit {
+ public:
+  explicit ThermalFit(const Rig& rig, double t_ref_C = kThermalReference_C);
+  void add(const UnitFrame& raw);
+  // Sets k_per_C of every unit added. Refuses (Error naming `source` and
+  // the unit) no frames, a sensor without readings, or a span under
+  // kMinThermalSpan_C.
+  void finish(Calibration& cal, const std::string& source) const;
+
+ private:
+  // Sums of the 2×2 normal equations of B_raw = c − k·B_raw·(T − T_ref), per axis.
+  struct AxisFit {
+    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  };
+
+  const Rig& rig_;
+  double t_ref_C_;
+  std::map<std::string, std::vector<std::array<AxisFit, 3>>> fits_;
+  std::map<std::string, std::pair<double, double>> span_;  // lowest, highest °C
+};
+
+// The fit over a whole raw recording (SPEC §4 format).
+void fit_thermal(const Rig& rig, const std::string& recording, Calibration& cal, double t_ref_C = kThermalReference_C);
+
+}  // namespace magdot::calibration
