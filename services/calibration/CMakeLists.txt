@@ -1,7 +1,7 @@
-# Calibration: thermal (Sec. 3.4), bias (Sec. 3.3.1), iron; the calibration file.
+# Calibration: the thermal (Sec. 3.4), bias (Sec. 3.3.1) and iron fits and the
+# frame corrector; they write the calibration document of common/.
 add_library(magdot_calibration STATIC
   bias_fit.cpp
-  calibration_file.cpp
   frame_corrector.cpp
   iron_calibration.cpp
   thermal_fit.cpp)

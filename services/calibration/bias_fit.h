@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "common/recording.h"
 #include "common/rig.h"
 #include "common/sensor_model.h"

@@ -1,7 +1,7 @@
 #pragma once
 // The calibration stage's correction of each frame, offline and in the
 // service alike (SPEC §1, paper Sec. 3.3.1 and 3.4).
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "common/recording.h"
 #include "common/rig.h"
 #include "common/sensor_model.h"

@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "calibration/frame_corrector.h"
 #include "common/recording.h"
 #include "common/rig.h"

@@ -1,6 +1,7 @@
-# Shared by every stage: rig model, recording I/O, errors, geometry, joint and body kinematics, physics (dipole, octupole and cylinder fields), sensor model.
+# Shared by every stage: rig model, the calibration document, recording I/O, errors, geometry, joint and body kinematics, physics (dipole, octupole and cylinder fields), sensor model.
 add_library(magdot_common STATIC
   atomic_file.cpp
+  calibration_file.cpp
   csv.cpp
   error.cpp
   geometry.cpp

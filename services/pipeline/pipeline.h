@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "calibration/frame_corrector.h"
 #include "common/csv.h"
 #include "common/recording.h"

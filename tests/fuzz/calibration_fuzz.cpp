@@ -1,7 +1,7 @@
 // Fuzz target: the calibration file (calibration/calibration_file.h) and
 // the same text as the magdot/calibration document the tracking service
 // takes: parsed, checked against the elbow rig, written back and read again.
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "acquisition/sim/simulator.h"
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "calibration/iron_calibration.h"
 #include "calibration/bias_fit.h"
 #include "calibration/frame_corrector.h"

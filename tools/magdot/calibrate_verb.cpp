@@ -5,7 +5,7 @@
 #include <functional>
 #include <filesystem>
 
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "calibration/iron_calibration.h"
 #include "calibration/bias_fit.h"
 #include "calibration/frame_corrector.h"

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "common/error.h"
 #include "common/results_csv.h"
 #include "pipeline/pipeline.h"

@@ -92,30 +92,8 @@ TemperatureProfile parse_temperature(const YamlContext& y, const YAML::Node& n, 
   return t;
 }
 
-Scenario parse_scenario_document(const YAML::Node& root, const std::string& name, const Rig& rig) {
-  YamlContext y(name);
-  Scenario s;
-  s.source = name;
-  if (!root.IsMap()) fail(name, 0, "", "expected a mapping");
-  check_keys(y, root, "",
-             {"description", "seed", "rate_hz", "duration_s", "noise", "magnets", "kinematics",
-              "motions", "temperature", "sensor_errors", "clock", "drop_probability",
-              "earth_field_uT", "skin", "interference", "room", "calibration"});
-  if (root["seed"]) {
-    const long seed = y.integer(root["seed"], "seed", 0, 1L << 53);
-    s.seed = static_cast<unsigned long>(seed);
-  }
-  s.rate_hz = positive(y, root, "rate_hz", "rate_hz", 16.0);
-  if (s.rate_hz > 200) y.fail(root["rate_hz"], "rate_hz", "must be at most 200 Hz (the MLX90393 array's limit)");
-  if (root["noise"]) s.noise = y.boolean(root["noise"], "noise");
-  if (const YAML::Node m = root["magnets"]) {
-    check_keys(y, m, "magnets", {"model"});
-    const std::string model = m["model"] ? y.string(m["model"], "magnets.model") : "cylinder";
-    if (model != "cylinder" && model != "dipole")
-      y.fail(m["model"], "magnets.model", "must be cylinder or dipole");
-    s.cylinder_magnets = model == "cylinder";
-  }
-  // Kinematics: defaults for every joint of the rig, overridden per joint.
+// kinematics: defaults for every joint of the rig, overridden per joint.
+void parse_kinematics(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   s.geometry = default_geometry(rig);
   if (const YAML::Node kin = root["kinematics"]) {
     if (!kin.IsMap()) y.fail(kin, "kinematics", "expected a mapping of joint ids");
@@ -135,6 +113,11 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
       }
     }
   }
+}
+
+// motions, one per joint of the rig (a joint left out holds still), and the
+// duration they set unless duration_s does.
+void parse_motions(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   const YAML::Node motions = y.child(root, "motions", "motions");
   if (!motions.IsMap()) y.fail(motions, "motions", "expected a mapping of joint ids");
   unsigned long n = 0;
@@ -153,7 +136,10 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
   if (s.duration_s > limits::kMaxDuration_s)
     y.fail(root, "duration_s", "the motions last " + format_double(longest) + " s, more than the " +
                                    format_double(limits::kMaxDuration_s) + " s a scenario may");
-  if (const YAML::Node t = root["temperature"]) s.temperature = parse_temperature(y, t, "temperature");
+}
+
+// sensor_errors: the magnitudes each sensor draws its errors from.
+void parse_sensor_errors(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node e = root["sensor_errors"]) {
     check_keys(y, e, "sensor_errors",
                {"gain_sigma", "cross_sigma", "offset_sigma_uT", "k_mean_per_C", "k_sigma_per_C", "temp_noise_C"});
@@ -165,14 +151,10 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
     se.k_sigma_per_C = non_negative(y, e, "k_sigma_per_C", "sensor_errors.k_sigma_per_C", se.k_sigma_per_C);
     se.temp_noise_C = non_negative(y, e, "temp_noise_C", "sensor_errors.temp_noise_C", se.temp_noise_C);
   }
-  if (const YAML::Node c = root["clock"]) {
-    check_keys(y, c, "clock", {"offset_ms_sigma", "jitter_ms"});
-    s.clock_offset_ms_sigma = non_negative(y, c, "offset_ms_sigma", "clock.offset_ms_sigma", 0.0);
-    s.jitter_ms = non_negative(y, c, "jitter_ms", "clock.jitter_ms", 0.0);
-  }
-  s.drop_probability = non_negative(y, root, "drop_probability", "drop_probability", 0.0);
-  if (s.drop_probability >= 1) y.fail(root["drop_probability"], "drop_probability", "must be below 1");
-  if (root["earth_field_uT"]) s.earth_uT = y.vec3(root["earth_field_uT"], "earth_field_uT");
+}
+
+// skin: the units remounted on the skin at given times.
+void parse_skin(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node sk = root["skin"]) {
     check_keys(y, sk, "skin", {"remount_deg", "remount_mm", "remount_times_s"});
     s.remount_deg = non_negative(y, sk, "remount_deg", "skin.remount_deg", 0.0);
@@ -184,6 +166,10 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
       std::sort(s.remount_times_s.begin(), s.remount_times_s.end());
     }
   }
+}
+
+// interference: moving dipoles, steps of the background field, iron objects.
+void parse_interference(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node in = root["interference"]) {
     if (!in.IsSequence()) y.fail(in, "interference", "expected a list");
     for (size_t i = 0; i < in.size(); ++i) {
@@ -225,12 +211,20 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
       }
     }
   }
+}
+
+// room: the body walking and turning in the room's field.
+void parse_room(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node r = root["room"]) {
     check_keys(y, r, "room", {"speed_mm_s", "radius_mm", "yaw_rate_deg_s"});
     s.room.speed_mm_s = non_negative(y, r, "speed_mm_s", "room.speed_mm_s", 0.0);
     s.room.radius_mm = positive(y, r, "radius_mm", "room.radius_mm", 2000.0);
     s.room.yaw_rate_deg_s = y.number_or(r, "yaw_rate_deg_s", "room.yaw_rate_deg_s", 0.0);
   }
+}
+
+// calibration: the recordings written beside the session.
+void parse_calibration_recordings(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node c = root["calibration"]) {
     check_keys(y, c, "calibration", {"bias_s", "bias_temp_C", "thermal_s", "thermal_from_C", "thermal_to_C", "iron_s"});
     s.bias_s = y.seconds_or(c, "bias_s", "calibration.bias_s", s.bias_s);
@@ -240,6 +234,47 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
     s.thermal_from_C = y.number_or(c, "thermal_from_C", "calibration.thermal_from_C", s.thermal_from_C);
     s.thermal_to_C = y.number_or(c, "thermal_to_C", "calibration.thermal_to_C", s.thermal_to_C);
   }
+}
+
+Scenario parse_scenario_document(const YAML::Node& root, const std::string& name, const Rig& rig) {
+  YamlContext y(name);
+  Scenario s;
+  s.source = name;
+  if (!root.IsMap()) fail(name, 0, "", "expected a mapping");
+  check_keys(y, root, "",
+             {"description", "seed", "rate_hz", "duration_s", "noise", "magnets", "kinematics",
+              "motions", "temperature", "sensor_errors", "clock", "drop_probability",
+              "earth_field_uT", "skin", "interference", "room", "calibration"});
+  if (root["seed"]) {
+    const long seed = y.integer(root["seed"], "seed", 0, 1L << 53);
+    s.seed = static_cast<unsigned long>(seed);
+  }
+  s.rate_hz = positive(y, root, "rate_hz", "rate_hz", 16.0);
+  if (s.rate_hz > 200) y.fail(root["rate_hz"], "rate_hz", "must be at most 200 Hz (the MLX90393 array's limit)");
+  if (root["noise"]) s.noise = y.boolean(root["noise"], "noise");
+  if (const YAML::Node m = root["magnets"]) {
+    check_keys(y, m, "magnets", {"model"});
+    const std::string model = m["model"] ? y.string(m["model"], "magnets.model") : "cylinder";
+    if (model != "cylinder" && model != "dipole")
+      y.fail(m["model"], "magnets.model", "must be cylinder or dipole");
+    s.cylinder_magnets = model == "cylinder";
+  }
+  parse_kinematics(y, root, rig, s);
+  parse_motions(y, root, rig, s);
+  if (const YAML::Node t = root["temperature"]) s.temperature = parse_temperature(y, t, "temperature");
+  parse_sensor_errors(y, root, rig, s);
+  if (const YAML::Node c = root["clock"]) {
+    check_keys(y, c, "clock", {"offset_ms_sigma", "jitter_ms"});
+    s.clock_offset_ms_sigma = non_negative(y, c, "offset_ms_sigma", "clock.offset_ms_sigma", 0.0);
+    s.jitter_ms = non_negative(y, c, "jitter_ms", "clock.jitter_ms", 0.0);
+  }
+  s.drop_probability = non_negative(y, root, "drop_probability", "drop_probability", 0.0);
+  if (s.drop_probability >= 1) y.fail(root["drop_probability"], "drop_probability", "must be below 1");
+  if (root["earth_field_uT"]) s.earth_uT = y.vec3(root["earth_field_uT"], "earth_field_uT");
+  parse_skin(y, root, rig, s);
+  parse_interference(y, root, rig, s);
+  parse_room(y, root, rig, s);
+  parse_calibration_recordings(y, root, rig, s);
   return s;
 }
 

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "calibration/frame_corrector.h"
 #include "common/rig.h"
 #include "dds/service_loop.h"

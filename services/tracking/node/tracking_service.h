@@ -10,7 +10,7 @@
 #include <string>
 #include <tuple>
 
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 #include "common/rig.h"
 #include "dds/service_loop.h"
 #include "dds/status.h"

@@ -1,4 +1,4 @@
-#include "calibration/calibration_file.h"
+#include "common/calibration_file.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,9 @@
 #pragma once
 // The calibration of a whole rig: one versioned YAML file, merged by each
 // calibration step (thermal, then bias, ...). Shown by `magdot calibrate show`.
+// A document the stages meet through: the calibration library writes it,
+// the calibration and tracking services read it (the latter from the
+// magdot/calibration topic), neither knowing the other.
 #include <Eigen/Core>
 #include <map>
 #include <optional>
