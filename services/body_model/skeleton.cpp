@@ -30,7 +30,7 @@ bool Skeleton::update(const std::string& joint, const JointReading& r) {
   return true;
 }
 
-std::vector<SegmentPose> Skeleton::pose(const std::map<std::string, JointState>& states) const {
+std::vector<SegmentPose> Skeleton::pose(const std::map<std::string, Angles>& states) const {
   std::map<std::string, Pose> poses;
   body_.unit_poses(rig_, Pose{}, states, {}, &poses);
   std::vector<SegmentPose> out;
@@ -39,19 +39,19 @@ std::vector<SegmentPose> Skeleton::pose(const std::map<std::string, JointState>&
 }
 
 std::vector<SegmentPose> Skeleton::segments() const {
-  std::map<std::string, JointState> states;
+  std::map<std::string, Angles> states;
   for (const auto& id : joint_ids_) {
     const JointReading* r = reading(id);
-    states[id] = r ? r->angles : JointState{};
+    states[id] = r ? r->angles : Angles{};
   }
   return pose(states);
 }
 
 std::vector<SegmentPose> Skeleton::segments_at(double t_s) const {
-  std::map<std::string, JointState> states;
+  std::map<std::string, Angles> states;
   for (const auto& id : joint_ids_) {
     const JointReading* r = reading_at(id, t_s);
-    states[id] = r ? r->angles : JointState{};
+    states[id] = r ? r->angles : Angles{};
   }
   return pose(states);
 }

@@ -18,7 +18,7 @@ namespace magdot::body_model {
 
 struct JointReading {
   double t_s = 0.0;
-  JointState angles;
+  Angles angles;
   double sigma_theta_deg = 0.0, sigma_phi_deg = 0.0;
   unsigned long quality = 0;
   uint64_t session = 0, seq = 0;  // the proximal unit's frame it comes from
@@ -64,7 +64,7 @@ class Skeleton {
   Body body_;
   std::vector<std::string> joint_ids_;
   const std::deque<JointReading>& history(const std::string& joint) const;
-  std::vector<SegmentPose> pose(const std::map<std::string, JointState>& states) const;
+  std::vector<SegmentPose> pose(const std::map<std::string, Angles>& states) const;
 
   std::map<std::string, std::deque<JointReading>> readings_;
   std::optional<double> latest_;

@@ -33,7 +33,7 @@ double hinge_angle_deg(const Eigen::Matrix3d& R12) {
   return wrap_deg(rad2deg(std::atan2(R12(1, 0), R12(0, 0))) - 180.0);
 }
 
-BallAngles ball_angles_deg(const Eigen::Vector3d& v) {
+Angles ball_angles_deg(const Eigen::Vector3d& v) {
   const Eigen::Vector3d u = v.normalized();
   return {rad2deg(std::acos(std::clamp(u.z(), -1.0, 1.0))), rad2deg(std::atan2(u.y(), u.x()))};
 }

@@ -28,11 +28,14 @@ struct Pose {
 
 // SPEC §2, 1-DoF: R12 = Rz(θ + 180°), θ wrapped to (−180°, 180°].
 double hinge_angle_deg(const Eigen::Matrix3d& R12);
-// SPEC §2, 2-DoF: v(S1) = R12 · v, θ = acos(v_z), φ = atan2(v_y, v_x).
-struct BallAngles {
-  double theta_deg;
-  double phi_deg;
+// A joint's angles (SPEC §2), the one type for them everywhere: θ, and φ
+// for 2-DoF joints (0 for a hinge).
+struct Angles {
+  double theta_deg = 0.0;
+  double phi_deg = 0.0;
 };
-BallAngles ball_angles_deg(const Eigen::Vector3d& limb_in_proximal);
+
+// SPEC §2, 2-DoF: v(S1) = R12 · v, θ = acos(v_z), φ = atan2(v_y, v_x).
+Angles ball_angles_deg(const Eigen::Vector3d& limb_in_proximal);
 
 }  // namespace magdot

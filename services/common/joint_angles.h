@@ -3,14 +3,10 @@
 // proximal unit: θ for a hinge; θ and φ of the limb for a 2-DoF joint.
 #include <Eigen/Core>
 
+#include "common/geometry.h"
 #include "common/rig.h"
 
 namespace magdot {
-
-struct Angles {
-  double theta_deg;
-  double phi_deg;  // 0 for 1-DoF joints
-};
 
 Angles joint_angles(const Joint& joint, const Eigen::Matrix3d& R12);
 

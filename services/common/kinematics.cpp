@@ -4,7 +4,7 @@
 
 namespace magdot {
 
-Pose JointGeometry::relative_pose(const JointState& s) const {
+Pose JointGeometry::relative_pose(const Angles& s) const {
   const Eigen::Vector3d rest_t(0, D_mm, 0);
   const Eigen::Matrix3d rest_R = rot_z(180.0);
   Eigen::Matrix3d move;
@@ -107,7 +107,7 @@ Body build_body(const Rig& rig, const std::map<std::string, JointGeometry>& geom
 }
 
 std::map<std::string, Pose> Body::unit_poses(const Rig& rig, const Pose& root,
-                                             const std::map<std::string, JointState>& states,
+                                             const std::map<std::string, Angles>& states,
                                              const std::map<std::string, Pose>& skin_offsets,
                                              std::map<std::string, Pose>* segment_poses) const {
   std::vector<Pose> world(segments.size());
@@ -121,7 +121,7 @@ std::map<std::string, Pose> Body::unit_poses(const Rig& rig, const Pose& root,
     } else {
       const Joint& j = *rig.find_joint(s.joint);
       const JointGeometry& g = geometry.at(s.joint);
-      const JointState& st = states.at(s.joint);
+      const Angles& st = states.at(s.joint);
       const Pose s1 = world[s.parent] * s.proximal_in_parent;
       const Pose bone = s1 * g.relative_pose(st);
       world[i] = bone * s.child_in_distal;

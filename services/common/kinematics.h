@@ -12,12 +12,6 @@
 
 namespace magdot {
 
-// A joint's angles: θ, and φ for 2-DoF joints (SPEC §2).
-struct JointState {
-  double theta_deg = 0.0;
-  double phi_deg = 0.0;
-};
-
 // The canonical rigs of SPEC §2. Hinge: axis z through (−h, D/2, 0) in S1,
 // S2 at (0, D, 0) with R12 = Rz(180°) at θ = 0. Ball: centre (0, D/2, −h) in
 // S1, the same rest pose, and R12 = Rz(φ) Ry(θ) Rz(180°) Rv(twist), so that the
@@ -34,7 +28,7 @@ struct JointGeometry {
   Eigen::Vector3d skin_axis = Eigen::Vector3d::UnitZ();
 
   // Pose of S2 in S1 for the bone's angles, before skin deformation.
-  Pose relative_pose(const JointState& s) const;
+  Pose relative_pose(const Angles& s) const;
 };
 
 // A body: segments in a tree, linked by joints (each with its own pair of
@@ -54,7 +48,7 @@ struct Body {
   std::map<std::string, JointGeometry> geometry;
   // Per frame: the world pose of every unit, keyed by unit id.
   std::map<std::string, Pose> unit_poses(const Rig& rig, const Pose& root,
-                                         const std::map<std::string, JointState>& states,
+                                         const std::map<std::string, Angles>& states,
                                          const std::map<std::string, Pose>& skin_offsets,
                                          std::map<std::string, Pose>* segment_poses = nullptr) const;
 };

@@ -32,7 +32,7 @@ TrackingStage::TrackingStage(const Rig& rig, const calibration::Calibration* cal
   }
 }
 
-void TrackingStage::solve(JointState& js, const Prepared& p, const Prepared* before, const Prepared* after) {
+void TrackingStage::solve(JointTrack& js, const Prepared& p, const Prepared* before, const Prepared* after) {
   const Prepared* best = nullptr;
   for (const Prepared* d : {before, after})
     if (d && (!best || std::abs(d->t_s - p.t_s) < std::abs(best->t_s - p.t_s))) best = d;

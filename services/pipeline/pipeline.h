@@ -49,19 +49,19 @@ class TrackingStage {
     double t_s = 0;
     std::vector<tracking::WeightedReading> readings;
   };
-  struct JointState {
+  struct JointTrack {
     const Joint* joint;
     std::unique_ptr<tracking::JointTracker> tracker;
     std::optional<Prepared> pending, last_distal;
     double period = 1.0;  // shortest frame interval seen, for the pairing window
     double last_p_t = -1;
   };
-  void solve(JointState& js, const Prepared& p, const Prepared* before, const Prepared* after);
+  void solve(JointTrack& js, const Prepared& p, const Prepared* before, const Prepared* after);
 
   const Rig& rig_;
   std::map<std::string, calibration::SkinCorrection> skin_;
   EstimateSink sink_;
-  std::vector<JointState> joints_;
+  std::vector<JointTrack> joints_;
   PipelineCounts counts_;
 };
 

@@ -214,7 +214,7 @@ TEST(Kinematics, BallJointLimbPointsAtThetaPhi) {
   g.twist_deg = 17;
   for (double th : {10.0, 45.0, 80.0})
     for (double ph : {-170.0, -30.0, 0.0, 95.0}) {
-      const BallAngles b = ball_angles_deg(g.relative_pose({th, ph}).R * Eigen::Vector3d::UnitZ());
+      const Angles b = ball_angles_deg(g.relative_pose({th, ph}).R * Eigen::Vector3d::UnitZ());
       EXPECT_NEAR(b.theta_deg, th, 1e-9);
       EXPECT_NEAR(b.phi_deg, ph, 1e-9);
     }

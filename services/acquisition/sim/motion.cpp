@@ -17,17 +17,17 @@ double ease(double u) { return 0.5 - 0.5 * std::cos(kPi * std::clamp(u, 0.0, 1.0
 // Sweep between two angles (θ, or θ and φ) and back, `cycles` times.
 class Sweep : public MotionSegment {
  public:
-  Sweep(JointState a, JointState b, double period, int cycles)
+  Sweep(Angles a, Angles b, double period, int cycles)
       : a_(a), b_(b), period_(period), cycles_(cycles) {}
   double duration_s() const override { return period_ * cycles_; }
-  JointState at(double t, const JointState&) const override {
+  Angles at(double t, const Angles&) const override {
     const double u = 0.5 - 0.5 * std::cos(2 * kPi * t / period_);
     return {a_.theta_deg + u * (b_.theta_deg - a_.theta_deg),
             a_.phi_deg + u * (b_.phi_deg - a_.phi_deg)};
   }
 
  private:
-  JointState a_, b_;
+  Angles a_, b_;
   double period_;
   int cycles_;
 };
@@ -35,16 +35,16 @@ class Sweep : public MotionSegment {
 // Holds at an angle, reached from the previous state over `ramp_s`.
 class Hold : public MotionSegment {
  public:
-  Hold(JointState s, double duration, double ramp) : s_(s), duration_(duration), ramp_(ramp) {}
+  Hold(Angles s, double duration, double ramp) : s_(s), duration_(duration), ramp_(ramp) {}
   double duration_s() const override { return duration_; }
-  JointState at(double t, const JointState& start) const override {
+  Angles at(double t, const Angles& start) const override {
     const double u = ramp_ > 0 ? ease(t / ramp_) : 1.0;
     return {start.theta_deg + u * (s_.theta_deg - start.theta_deg),
             start.phi_deg + u * (s_.phi_deg - start.phi_deg)};
   }
 
  private:
-  JointState s_;
+  Angles s_;
   double duration_, ramp_;
 };
 
@@ -61,7 +61,7 @@ class RandomMotion : public MotionSegment {
       for (int i = 0; i < kTerms; ++i) terms_[axis][i] = {f(rng), ph(rng)};
   }
   double duration_s() const override { return duration_; }
-  JointState at(double t, const JointState&) const override {
+  Angles at(double t, const Angles&) const override {
     return {t_lo_ + (t_hi_ - t_lo_) * unit(0, t), p_lo_ + (p_hi_ - p_lo_) * unit(1, t)};
   }
 
@@ -82,7 +82,7 @@ class Gait : public MotionSegment {
   Gait(std::string style, double duration, double stride_hz)
       : style_(std::move(style)), duration_(duration), stride_hz_(stride_hz) {}
   double duration_s() const override { return duration_; }
-  JointState at(double t, const JointState&) const override {
+  Angles at(double t, const Angles&) const override {
     double phase = std::fmod(t * stride_hz_, 1.0);
     return {knee_gait_deg(style_, phase), 0.0};
   }
@@ -128,8 +128,8 @@ double knee_gait_deg(const std::string& style, double phase) {
   return periodic_spline(k, phase);
 }
 
-JointState JointMotion::at(double t) const {
-  JointState s = initial_;
+Angles JointMotion::at(double t) const {
+  Angles s = initial_;
   double t0 = 0;
   for (const auto& seg : segments_) {
     const double d = seg->duration_s();
@@ -150,7 +150,7 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
                          int dof, unsigned long seed) {
   if (!list.IsSequence() || list.size() == 0) y.fail(list, key, "expected a list of motion segments");
   std::vector<std::shared_ptr<MotionSegment>> segs;
-  JointState initial;
+  Angles initial;
   bool have_initial = false;
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node& item = list[i];
@@ -171,14 +171,14 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
       return p["cycles"] ? static_cast<int>(y.integer(p["cycles"], kk + ".cycles", 1, limits::kMaxCycles)) : 1;
     };
     std::shared_ptr<MotionSegment> seg;
-    JointState first;
+    Angles first;
     if (type == "sweep") {
-      JointState a{num("from_deg"), num_or("from_phi_deg", 0)}, b{num("to_deg"), num_or("to_phi_deg", 0)};
+      Angles a{num("from_deg"), num_or("from_phi_deg", 0)}, b{num("to_deg"), num_or("to_phi_deg", 0)};
       const double period = seconds("period_s");
       seg = std::make_shared<Sweep>(a, b, period, cycles());
       first = a;
     } else if (type == "hold") {
-      JointState s{num("theta_deg"), num_or("phi_deg", 0)};
+      Angles s{num("theta_deg"), num_or("phi_deg", 0)};
       seg = std::make_shared<Hold>(s, seconds("duration_s"), num_or("ramp_s", 0));
       first = s;
     } else if (type == "random") {
@@ -205,7 +205,7 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
       const std::string plane = y.string(y.child(p, "plane", kk + ".plane"), kk + ".plane");
       const double from = num("from_deg"), to = num("to_deg");
       const double period = seconds("period_s");
-      JointState a, b;
+      Angles a, b;
       if (plane == "frontal") {
         a = {from, 0}, b = {to, 0};
       } else if (plane == "sagittal") {

@@ -16,20 +16,20 @@ class MotionSegment {
   virtual ~MotionSegment() = default;
   virtual double duration_s() const = 0;
   // `t` runs from 0 to duration_s(); `start` is where the previous segment ended.
-  virtual JointState at(double t, const JointState& start) const = 0;
+  virtual Angles at(double t, const Angles& start) const = 0;
 };
 
 class JointMotion {
  public:
   JointMotion() = default;
-  explicit JointMotion(std::vector<std::shared_ptr<MotionSegment>> segments, JointState initial)
+  explicit JointMotion(std::vector<std::shared_ptr<MotionSegment>> segments, Angles initial)
       : segments_(std::move(segments)), initial_(initial) {}
-  JointState at(double t_s) const;  // holds the last state after the end
+  Angles at(double t_s) const;  // holds the last state after the end
   double duration_s() const;
 
  private:
   std::vector<std::shared_ptr<MotionSegment>> segments_;
-  JointState initial_;
+  Angles initial_;
 };
 
 // Parses the list under motions.<joint> ("sweep", "hold", "random", "gait",

@@ -107,7 +107,7 @@ void Simulator::run_session(SimulationSink& sink) {
   };
   if (sc_.remount_deg > 0 || sc_.remount_mm > 0) remount();
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  std::map<std::string, JointState> states;
+  std::map<std::string, Angles> states;
   std::vector<MagnetState> magnets(units_.size());
   std::vector<Pose> poses(units_.size());
   std::vector<Eigen::Vector3d> external;
