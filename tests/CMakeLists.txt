@@ -17,7 +17,11 @@ function(magdot_test name)
     set(lock RESOURCE_LOCK dds
       ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
   endif()
-  # One label: gtest_discover_tests' PROPERTIES splits a list of them.
+  # One label: gtest_discover_tests' PROPERTIES splits a list of them. A
+  # test that names none is a unit test (`ctest -L unit`, the inner loop).
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ${lock} LABELS "${T_LABELS}")
 endfunction()
 

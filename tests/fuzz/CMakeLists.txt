@@ -15,6 +15,7 @@ foreach(t rig scenario calibration recording results)
     add_executable(${t}_fuzz ${t}_fuzz.cpp replay_main.cpp)
     add_test(NAME Fuzz.${t}.CorpusReplays
              COMMAND ${t}_fuzz ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/crashes/${t})
+    set_tests_properties(Fuzz.${t}.CorpusReplays PROPERTIES LABELS unit)
   endif()
   target_link_libraries(${t}_fuzz PRIVATE ${fuzz_${t}_libs})
   target_compile_definitions(${t}_fuzz PRIVATE MAGDOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
