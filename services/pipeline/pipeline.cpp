@@ -208,4 +208,11 @@ std::string format_counts(const PipelineCounts& c) {
   return buf;
 }
 
+std::string summary_line(const std::string& verb, const PipelineCounts& c) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s: received=%ld proximal=%ld pairs=%ld unpaired=%ld unsolved=%ld flagged=%ld poses=%ld",
+                verb.c_str(), c.frames, c.proximal, c.pairs, c.unpaired, c.unsolved, c.flagged, c.poses);
+  return buf;
+}
+
 }  // namespace magdot::pipeline

@@ -89,6 +89,10 @@ class Pipeline {
 };
 
 std::string format_counts(const PipelineCounts& c);
+// The same as the machine-readable summary line of `magdot replay` and
+// `localize`, in the services' form: "<verb>: received=N proximal=N pairs=N
+// unpaired=N unsolved=N flagged=N poses=N".
+std::string summary_line(const std::string& verb, const PipelineCounts& c);
 
 // Skin calibration (Sec. 3.5.2): tracks `joint` through a recording with a
 // hold at the zero pose over [zero_t0, zero_t1] and a hold at `landmark_deg`

@@ -53,14 +53,6 @@ struct FaultRun {
   std::map<std::string, std::string> log;
 };
 
-// "magdot echo: N angles missing by their frames' numbers, …"
-long echo_missing(const std::string& err, const std::string& what) {
-  const auto at = err.find(" " + what + " missing by");
-  if (at == std::string::npos) return -1;
-  const auto start = err.rfind("magdot echo: ", at) + std::string("magdot echo: ").size();
-  return std::stol(err.substr(start, at - start));
-}
-
 // Runs `stages` (the last first, so that nothing is published before
 // someone listens; the acquisition replays `e` in real time) with a
 // recorder on the last stage's output `topic`. Kills `victim` once
@@ -237,14 +229,14 @@ TEST(Faults, KilledTrackingRejoinsMidStream) {
   EXPECT_GT(missing, 10);
   // The recorder after tracking counts them by their frames' numbers, less
   // the frames that gave no angle in an undisturbed run.
-  EXPECT_NEAR(echo_missing(run.log.at("echo"), "angles") - count_in(run.log.at("tracking"), "tracking", "lost.unpaired") -
+  EXPECT_NEAR(count_in(run.log.at("echo"), "echo", "missing") - count_in(run.log.at("tracking"), "tracking", "lost.unpaired") -
                   count_in(run.log.at("tracking"), "tracking", "lost.unsolved"),
               missing, 2)
       << run.log.at("echo") << run.log.at("tracking");
   const double resumed = resume_s(run);
   std::printf("tracking killed: %ld angles missing, counted by the recorder as %ld; discovered %.2f s after the restart, "
               "output resumed %.2f s after that\n",
-              missing, echo_missing(run.log.at("echo"), "angles"), discovery_s(run), resumed);
+              missing, count_in(run.log.at("echo"), "echo", "missing"), discovery_s(run), resumed);
   EXPECT_LT(resumed, kResumeHolds_s);
   EXPECT_EQ(count_in(run.log.at("tracking"), "tracking", "unaccounted"), 0) << run.log.at("tracking");
   EXPECT_EQ(count_in(run.log.at("calibration"), "calibration", "unaccounted"), 0) << run.log.at("calibration");
@@ -324,7 +316,7 @@ TEST(Faults, DISABLED_KilledBodyModelIsCountedByItsSkeletonsNumbers) {
     else if (!got.count(*near))
       ++missing;
   }
-  const long counted = echo_missing(run.log.at("echo"), "skeletons");
+  const long counted = count_in(run.log.at("echo"), "echo", "missing");
   EXPECT_GT(missing, 10);
   EXPECT_NEAR(counted - no_angle, missing, 1) << run.log.at("echo");
   const double resumed = resume_s(run);

@@ -34,11 +34,10 @@ const CalibratedSession& elbow() {
 TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
   const CalibratedSession& e = elbow();
   const std::string live = e.dir + "/live.csv", offline = e.dir + "/offline.csv";
-  const RunResult rep = run_magdot({"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", offline});
+  const RunResult rep = run_magdot({"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", offline,
+                                    "--summary", e.dir + "/replay_summary.txt"});
   ASSERT_EQ(rep.exit_code, 0) << rep.err;
-  // "<file>: N unit frames, ..."
-  const auto colon = rep.out.find(": ");
-  const long recorded = std::stol(rep.out.substr(colon + 2));
+  const long recorded = count_in(read_file(e.dir + "/replay_summary.txt"), "replay", "received");
 
   const std::string d = domain();
   // Each stage waits for its reader downstream before taking input, so no

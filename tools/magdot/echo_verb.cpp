@@ -27,6 +27,11 @@ std::string no_commas(std::string s) {
   return s;
 }
 
+// The summary's fields of the samples that never came.
+std::string gap_counts(const dds::SequenceGaps& g) {
+  return "missing=" + std::to_string(g.missing()) + " sessions=" + std::to_string(g.sessions());
+}
+
 struct EchoOpts {
   std::string topic, out = "-";
   long count = 0;
@@ -37,7 +42,10 @@ struct EchoOpts {
 // Takes samples until --count are in, --idle seconds pass without one (after
 // the first), --timeout seconds pass in all, or a signal; then `done`
 // completes the output while the participant still stands (its teardown
-// may be cut short by the exit watchdog). Returns how many.
+// may be cut short by the exit watchdog) and returns the topic's own counts
+// ("missing=N sessions=N", or nothing). Returns how many; the last line is
+// the machine-readable summary, in the services' form: "echo: received=N
+// unwritten=N dropped=N lost.middleware=N lost.rejected=N lost.oversize=N …".
 template <typename PubSub, typename Write, typename Done>
 long take(const EchoOpts& o, Write write, Done done) {
   dds::Node node("magdot-echo", dds::domain_from_env(o.domain));
@@ -69,8 +77,12 @@ long take(const EchoOpts& o, Write write, Done done) {
   if (dds::middleware_oversize() > 0)
     std::fprintf(stderr, "magdot echo: %ld samples beyond their type's bounds dropped by the middleware\n",
                  dds::middleware_oversize());
-  done();
+  const std::string own = done();
   std::fprintf(stderr, "magdot echo: %ld samples from %s\n", n, o.topic.c_str());
+  std::fprintf(stderr, "echo: received=%ld unwritten=%ld dropped=%ld lost.middleware=%ld lost.rejected=%ld "
+               "lost.oversize=%ld%s%s\n", n, left, static_cast<long>(reader.overflowed()),
+               static_cast<long>(reader.lost()), static_cast<long>(reader.rejected()),
+               static_cast<long>(dds::middleware_oversize()), own.empty() ? "" : " ", own.c_str());
   std::fflush(stderr);
   dds::arm_exit_watchdog("magdot echo");
   return n;
@@ -91,6 +103,7 @@ long echo(const EchoOpts& o) {
       out.close();
       std::fprintf(stderr, "magdot echo: %llu angles missing by their frames' numbers, %llu sessions\n",
                    gaps.missing(), gaps.sessions());
+      return gap_counts(gaps);
     });
     return n;
   }
@@ -110,6 +123,7 @@ long echo(const EchoOpts& o) {
     }, [&] {
       order.flush();
       out.close();
+      return std::string();
     });
     if (order.late() > 0)
       std::fprintf(stderr, "magdot echo: %ld frames came later than --reorder-window: the recording is out of order\n",
@@ -125,7 +139,10 @@ long echo(const EchoOpts& o) {
       for (double v : p.moment_dir()) out.num(v, 6);
       out.num(p.moment_Am2(), 5).num(p.residual_uT(), 4).integer(p.iterations());
       out.end_row();
-    }, [&] { out.close(); });
+    }, [&] {
+      out.close();
+      return std::string();
+    });
     return n;
   }
   if (t == dds::kSkeletonTopic) {
@@ -145,6 +162,7 @@ long echo(const EchoOpts& o) {
       out.close();
       std::fprintf(stderr, "magdot echo: %llu skeletons missing by their frames' numbers, %llu sessions\n",
                    gaps.missing(), gaps.sessions());
+      return gap_counts(gaps);
     });
     return n;
   }
@@ -157,14 +175,20 @@ long echo(const EchoOpts& o) {
       out.num(dds::to_seconds(s.stream_stamp_ns()), 6).integer(long(s.sessions()));
       out.str(no_commas(s.last_error().to_string()));
       out.end_row();
-    }, [&] { out.close(); });
+    }, [&] {
+      out.close();
+      return std::string();
+    });
     return n;
   }
   if (t == dds::kCalibrationTopic) {
     AtomicFile f(o.out);
     const long n = take<msg::CalibrationDocPubSubType>(o, [&](const msg::CalibrationDoc& d) {
       f.write("# from " + (d.source().empty() ? std::string("(no calibration)") : d.source()) + "\n" + d.yaml());
-    }, [&] { f.commit(); });
+    }, [&] {
+      f.commit();
+      return std::string();
+    });
     return n;
   }
   fail("", 0, "TOPIC", "unknown topic '" + t + "'");

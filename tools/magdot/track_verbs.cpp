@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/atomic_file.h"
 #include "common/calibration_file.h"
 #include "common/error.h"
 #include "common/results_csv.h"
@@ -18,7 +19,7 @@ using pipeline::format_counts;
 namespace {
 
 struct TrackOpts {
-  std::string rig, cal, input, out;
+  std::string rig, cal, input, out, summary;
   tracking::Method method = tracking::Method::kJoint;
   tracking::LocalizerOptions localizer;
 };
@@ -28,7 +29,17 @@ void add_track_options(CLI::App* cmd, TrackOpts& o, const char* out_help, bool w
   cmd->add_option("--cal", o.cal, "Calibration file (magdot calibrate)");
   cmd->add_option("--input", o.input, "Raw recording (session.csv)")->required();
   cmd->add_option("--out", o.out, out_help)->required();
+  cmd->add_option("--summary", o.summary,
+                  "Also write the counts to this file as one machine-readable line: '<verb>: received=N "
+                  "proximal=N pairs=N unpaired=N unsolved=N flagged=N poses=N'");
   cli::add_tracker_options(cmd, o.localizer, with_method ? &o.method : nullptr);
+}
+
+void write_summary(const TrackOpts& o, const std::string& verb, const PipelineCounts& c) {
+  if (o.summary.empty()) return;
+  AtomicFile f(o.summary);
+  f.write(pipeline::summary_line(verb, c) + "\n");
+  f.commit();
 }
 
 constexpr const char* kUncalibrated = " (no --cal: readings used as recorded, own magnet and offsets included)";
@@ -48,6 +59,7 @@ void add_track_verbs(CLI::App& app) {
     const PipelineCounts c = p.localize(lo->input, lo->out, [&](double f) { progress.update(f); });
     progress.done();
     std::printf("%s: %s%s\n", lo->out.c_str(), format_counts(c).c_str(), cal ? "" : kUncalibrated);
+    write_summary(*lo, "localize", c);
   });
 
   auto ro = std::make_shared<TrackOpts>();
@@ -62,6 +74,7 @@ void add_track_verbs(CLI::App& app) {
     const PipelineCounts c = p.replay(ro->input, ro->out, [&](double f) { progress.update(f); });
     progress.done();
     std::printf("%s: %s%s\n", ro->out.c_str(), format_counts(c).c_str(), cal ? "" : kUncalibrated);
+    write_summary(*ro, "replay", c);
   });
 
   struct EvalOpts {
