@@ -1,7 +1,9 @@
 # What `cmake --install` puts where (GNUInstallDirs), in two components that
 # are also the two .deb packages (cmake/package.cmake): runtime (the
-# programs and their data) and dev (the subscriber SDK). find_package(magdot)
-# gives magdot::types and magdot::client; pkg-config's `magdot` the same.
+# programs and their data), dev (the subscriber SDK) and tracking-dev (the
+# tracking library). find_package(magdot) gives magdot::types and
+# magdot::client (pkg-config's `magdot` the same); its component tracking
+# gives magdot::tracking and magdot::common.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -21,6 +23,18 @@ install(FILES ${PROJECT_SOURCE_DIR}/idl/magdot.idl DESTINATION ${CMAKE_INSTALL_D
 
 set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/magdot)
 install(EXPORT magdotTargets NAMESPACE magdot:: DESTINATION ${config_dir} COMPONENT dev)
+
+# The tracking library for programs of their own (find_package(magdot
+# COMPONENTS tracking)): magdot::tracking over magdot::common, their headers
+# under include/magdot/ as the tree has them (common/rig.h, tracking/crlb.h).
+install(TARGETS magdot_common magdot_tracking EXPORT magdotTrackingTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT tracking-dev)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/services/common ${PROJECT_SOURCE_DIR}/services/tracking
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/magdot COMPONENT tracking-dev
+        FILES_MATCHING PATTERN "*.h" PATTERN "node" EXCLUDE)
+install(FILES ${PROJECT_BINARY_DIR}/services/common/build_info.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/magdot/common COMPONENT tracking-dev)
+install(EXPORT magdotTrackingTargets NAMESPACE magdot:: DESTINATION ${config_dir} COMPONENT tracking-dev)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/magdotConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/magdotConfig.cmake INSTALL_DESTINATION ${config_dir})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/magdotConfigVersion.cmake COMPATIBILITY SameMinorVersion)

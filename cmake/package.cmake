@@ -15,10 +15,10 @@ add_custom_command(OUTPUT ${doc_dir}/changelog.gz
                    COMMAND gzip -9nf -k ${doc_dir}/changelog
                    DEPENDS ${doc_dir}/changelog VERBATIM)
 add_custom_target(magdot_debian_docs ALL DEPENDS ${doc_dir}/changelog.gz)
-foreach(component runtime dev)
+foreach(component runtime dev tracking-dev)
   set(package magdot)
-  if(component STREQUAL dev)
-    set(package magdot-dev)
+  if(NOT component STREQUAL runtime)
+    set(package magdot-${component})
   endif()
   install(FILES ${PROJECT_SOURCE_DIR}/cmake/debian/copyright ${doc_dir}/changelog.gz
           DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/${package} COMPONENT ${component})
@@ -32,7 +32,7 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_PACKAGE_DIRECTORY ${PROJECT_BINARY_DIR}/packages)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
-set(CPACK_COMPONENTS_ALL runtime dev)
+set(CPACK_COMPONENTS_ALL runtime dev tracking-dev)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${MAGDOT_MAINTAINER}")
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
@@ -62,5 +62,17 @@ The headers, IDL, static libraries, CMake package (find_package(magdot))
 and pkg-config file for programs that read MagDot's DDS topics: the IDL
 types of every topic and their type supports (magdot::types), and the
 topics' names, QoS and a typed subscription (magdot::client).")
+
+set(CPACK_DEBIAN_TRACKING-DEV_PACKAGE_NAME magdot-tracking-dev)
+set(CPACK_DEBIAN_TRACKING-DEV_PACKAGE_SECTION libdevel)
+set(CPACK_DEBIAN_TRACKING-DEV_PACKAGE_DEPENDS
+    "magdot-dev (= ${PROJECT_VERSION}), libceres-dev (>= 2.1), libyaml-cpp-dev (>= 0.7), libeigen3-dev (>= 3.4)")
+set(CPACK_COMPONENT_TRACKING-DEV_DESCRIPTION
+    "drift-free joint-angle tracking with magnets - tracking library
+The headers, static libraries and CMake targets (find_package(magdot
+COMPONENTS tracking)) of MagDot's tracking: the magnet localiser, the joint
+solver, the paper's angle formulas and the Cramér-Rao bound of the angles
+(magdot::tracking), over the rig model, recordings, geometry and magnet
+field physics (magdot::common).")
 
 include(CPack)

@@ -31,11 +31,11 @@ magdot_test(common_test
 magdot_test(idl_test SOURCES idl/idl_roundtrip_test.cpp LIBS magdot_idl)
 magdot_test(cli_test SOURCES integration/cli_test.cpp LIBS magdot_common LABELS integration)
 add_dependencies(cli_test magdot)
-magdot_test(sdk_test SOURCES integration/sdk_test.cpp LIBS magdot_common LABELS integration DDS)
+magdot_test(sdk_test SOURCES integration/sdk_test.cpp LIBS magdot_tracking LABELS integration DDS)
 add_dependencies(sdk_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model magdot_client)
 magdot_test(dependency_test SOURCES integration/dependency_test.cpp LIBS magdot_common LABELS integration)
 add_dependencies(dependency_test magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
-magdot_test(package_test SOURCES integration/package_test.cpp LIBS magdot_common LABELS integration DDS)
+magdot_test(package_test SOURCES integration/package_test.cpp LIBS magdot_tracking LABELS integration DDS)
 add_dependencies(package_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model
                  magdot_client magdot_debian_docs)
 magdot_test(limits_test SOURCES integration/limits_test.cpp LIBS magdot_common LABELS integration)

@@ -26,5 +26,9 @@ foreach(bound MAX_ID_LENGTH MAX_SENSORS)
 endforeach()
 configure_file(build_info.h.in ${PROJECT_BINARY_DIR}/services/common/build_info.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/magdot.idl)
-target_include_directories(magdot_common PUBLIC ${PROJECT_SOURCE_DIR}/services ${PROJECT_BINARY_DIR}/services)
+target_include_directories(magdot_common PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/services> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/services>
+  $<INSTALL_INTERFACE:include/magdot>)
+set_target_properties(magdot_common PROPERTIES EXPORT_NAME common)
+add_library(magdot::common ALIAS magdot_common)
 target_link_libraries(magdot_common PUBLIC Eigen3::Eigen yaml-cpp)

@@ -7,6 +7,8 @@ add_library(magdot_tracking STATIC
   localizer.cpp
   paper_angles.cpp)
 target_link_libraries(magdot_tracking PUBLIC magdot_common Ceres::ceres)
+set_target_properties(magdot_tracking PROPERTIES EXPORT_NAME tracking)
+add_library(magdot::tracking ALIAS magdot_tracking)
 
 # The service over DDS (node/) runs the offline pipeline's TrackingStage, so
 # live and offline give the same numbers; a thin main over it.

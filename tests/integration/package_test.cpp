@@ -1,5 +1,5 @@
-// The Debian packages as a user meets them: CPack builds magdot and
-// magdot-dev from this build, lintian finds no error in them, and both
+// The Debian packages as a user meets them: CPack builds magdot,
+// magdot-dev and magdot-tracking-dev from this build, lintian finds no error in them, and all
 // install into a fresh Debian 12 (debootstrap, scripts/debian_base.sh) with
 // apt resolving their dependencies from Debian's archive. There, the
 // installed magdot replays the elbow to the same bytes as this build tree,
@@ -14,6 +14,7 @@
 
 #include "common/build_info.h"
 #include "common/results_csv.h"
+#include "support/bound_table.h"
 #include "support/test_support.h"
 
 namespace magdot::test {
@@ -46,7 +47,7 @@ TEST(Package, DebsInstallIntoAFreshDebianAndRunTheLiveElbow) {
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const std::string version = build_info::kVersion;
   std::string debs, in_work;  // here, and where the fresh system sees them
-  for (const char* name : {"magdot_", "magdot-dev_"}) {
+  for (const char* name : {"magdot_", "magdot-dev_", "magdot-tracking-dev_"}) {
     bool found = false;
     for (const auto& f : fs::directory_iterator(work + "/debs"))
       if (f.path().filename().string().rfind(std::string(name) + version + "_", 0) == 0) {
@@ -76,6 +77,21 @@ TEST(Package, DebsInstallIntoAFreshDebianAndRunTheLiveElbow) {
   r = sh("chroot '" + root + "' ls /usr/share/magdot/rigs/elbow.yaml /usr/share/magdot/idl/magdot.idl " +
          "/usr/include/magdot/client.h /usr/lib/cmake/magdot/magdotConfig.cmake");
   EXPECT_EQ(r.exit_code, 0) << r.err;
+
+  // The SDK and the tracking library from /usr: the examples build there
+  // with CMake and with pkg-config, and the bound is this build's.
+  r = sh("mkdir -p '" + root + "/work/examples' && cp -r '" + source_path("examples/subscriber") + "' '" +
+         source_path("examples/bound") + "' '" + root + "/work/examples/' && chroot '" + root +
+         "' env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends cmake make g++ " +
+         "pkg-config 2>&1 && chroot '" + root + "' sh -c 'cmake -S /work/examples/subscriber -B /work/sub " +
+         "-DCMAKE_BUILD_TYPE=Release && cmake --build /work/sub && cmake -S /work/examples/bound -B /work/bound " +
+         "-DCMAKE_BUILD_TYPE=Release && cmake --build /work/bound && g++ -std=c++17 -O1 " +
+         "/work/examples/subscriber/main.cpp -o /work/pc_subscriber $(pkg-config --cflags --libs magdot)' 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const RunResult there = sh("chroot '" + root + "' /work/bound/magdot_bound /usr/share/magdot/rigs/elbow.yaml elbow");
+  ASSERT_EQ(there.exit_code, 0) << there.err;
+  std::printf("installed magdot::tracking, built in the fresh system, the elbow's bound:\n%s", there.out.c_str());
+  EXPECT_EQ(there.out, bound_table(load_rig(source_path("config/rigs/elbow.yaml")), "elbow"));
 
   // The elbow's session, simulated and calibrated by this build, replayed
   // there by the installed magdot: the same bytes.

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "common/results_csv.h"
+#include "support/bound_table.h"
 #include "support/test_support.h"
 
 namespace magdot::test {
@@ -78,6 +79,24 @@ TEST(Sdk, AnInstalledPackageBuildsASubscriberThatReadsTheLiveAngles) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   ::setenv("CYCLONEDDS_URI", kCycloneLoopback, 1);
   receives_the_live_elbow(work + "/cyclone/magdot_cyclone_subscriber", e);
+}
+
+// A program linking the installed tracking library (examples/bound) gives
+// the bound this build's library gives, to the last printed digit.
+TEST(Sdk, AnInstalledTrackingLibraryGivesTheBuildTreesBound) {
+  if (kSanitizedBuild) GTEST_SKIP() << "the installed libraries of a sanitized build are not for other programs";
+  const std::string stage = scratch_dir("sdk_tracking_stage"), work = scratch_dir("sdk_tracking_build");
+  const std::string build = std::filesystem::path(MAGDOT_BIN).parent_path().parent_path().string();
+  RunResult r = sh("cmake --install '" + build + "' --prefix '" + stage + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  r = sh("cmake -S '" + source_path("examples/bound") + "' -B '" + work + "' -DCMAKE_BUILD_TYPE=Release " +
+         "-DCMAKE_PREFIX_PATH='" + stage + "' && cmake --build '" + work + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  r = sh("'" + work + "/magdot_bound' '" + stage + "/share/magdot/rigs/elbow.yaml' elbow");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  EXPECT_EQ(r.out, bound_table(load_rig(source_path("config/rigs/elbow.yaml")), "elbow"));
+  std::printf("installed magdot::tracking, the elbow's bound:\n%s", r.out.c_str());
 }
 
 }  // namespace
