@@ -24,6 +24,9 @@ foreach(component runtime dev tracking-dev)
           DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/${package} COMPONENT ${component})
 endforeach()
 
+# cpack packs what the build made; it does not build (a test runs it in a
+# built tree, and a build of its own would race the tree's).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME magdot)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})

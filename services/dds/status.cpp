@@ -122,6 +122,23 @@ void StatusReporter::final(const Counters& c) {
   arm_exit_watchdog(service_);
 }
 
+Health assess_health(const msg::Status& s, int64_t now_ns, double max_age_s) {
+  Health h;
+  h.age_s = static_cast<double>(now_ns - s.stamp_ns()) * 1e-9;
+  char buf[160];
+  if (h.age_s > max_age_s) {
+    std::snprintf(buf, sizeof buf, "status %.1f s old (stale beyond %.1f s)", h.age_s, max_age_s);
+    h.reason = buf;
+  } else if (s.lost() > 0 || s.dropped() > 0) {
+    std::snprintf(buf, sizeof buf, "lost=%llu dropped=%llu", static_cast<unsigned long long>(s.lost()),
+                  static_cast<unsigned long long>(s.dropped()));
+    h.reason = buf;
+  } else {
+    h.healthy = true;
+  }
+  return h;
+}
+
 std::string format_counters(const std::string& service, const Counters& c) {
   std::string s = service + ": received=" + std::to_string(c.received) + " published=" + std::to_string(c.published) +
                   " consumed=" + std::to_string(c.consumed) + " dropped=" + std::to_string(c.dropped()) +

@@ -127,4 +127,15 @@ class StatusReporter {
 // [lost.gap=N …] unaccounted=N": one line, key=value, for people and scripts.
 std::string format_counters(const std::string& service, const Counters& c);
 
+// A service's health from its last magdot/status (`magdot health`, the
+// containers' healthcheck): healthy when the status is at most `max_age_s`
+// old at `now_ns` (wall clock, as the status is stamped) and its counts show
+// no loss (lost and dropped both 0); `reason` says why not.
+struct Health {
+  bool healthy = false;
+  double age_s = 0.0;
+  std::string reason;
+};
+Health assess_health(const msg::Status& s, int64_t now_ns, double max_age_s);
+
 }  // namespace magdot::dds

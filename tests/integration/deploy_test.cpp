@@ -34,6 +34,17 @@ std::vector<std::vector<std::string>> command_lines(const YAML::Node& command) {
   return {argv};
 }
 
+// The file of the tree an installed path (/usr/share/magdot/…, or a
+// compose default "${VAR:-/usr/share/magdot/…}") comes from; "" for others.
+std::string shipped_source(std::string word) {
+  if (const auto d = word.find(":-"); word.rfind("${", 0) == 0 && d != std::string::npos)
+    word = word.substr(d + 2, word.rfind('}') - d - 2);
+  const std::string share = "/usr/share/magdot/";
+  if (word.rfind(share, 0) != 0) return "";
+  const std::string rest = word.substr(share.size());
+  return (rest.rfind("profiles/", 0) == 0 ? "deploy/" : "config/") + rest;
+}
+
 TEST(Deploy, ComposeCommandsMatchThePrograms) {
   const YAML::Node compose = YAML::LoadFile(source_path("deploy/docker-compose.yml"));
   const std::string bin = std::filesystem::path(MAGDOT_BIN).parent_path().string();
@@ -58,6 +69,8 @@ TEST(Deploy, ComposeCommandsMatchThePrograms) {
           EXPECT_NE(help.out.find(a), std::string::npos) << name << ": " << line[0] << " has no option " << a;
         } else if (a.rfind("config/", 0) == 0) {
           EXPECT_TRUE(std::filesystem::exists(source_path(a))) << name << ": no file " << a;
+        } else if (const std::string f = shipped_source(a); !f.empty()) {
+          EXPECT_TRUE(std::filesystem::exists(source_path(f))) << name << ": the package ships no " << a;
         }
       }
       ++checked;
@@ -66,14 +79,14 @@ TEST(Deploy, ComposeCommandsMatchThePrograms) {
   EXPECT_GE(checked, 10);  // simulate and three calibration steps, four services, two recorders
 }
 
-TEST(Deploy, TheImageIsBuiltByTheProjectsOwnSetUp) {
+TEST(Deploy, TheImageInstallsThePackageOnADebianBase) {
   const std::string dockerfile = read_file(source_path("deploy/Dockerfile"));
-  EXPECT_NE(dockerfile.find("FROM debian:12"), std::string::npos);
-  EXPECT_NE(dockerfile.find("scripts/bootstrap.sh build"), std::string::npos);
+  EXPECT_NE(dockerfile.find("FROM ${BASE}"), std::string::npos);
+  EXPECT_NE(dockerfile.find("apt-get install"), std::string::npos);
+  EXPECT_NE(dockerfile.find("USER magdot"), std::string::npos);
   EXPECT_NE(dockerfile.find("MAGDOT_TRANSPORT=udp"), std::string::npos);
-  // A host's build tree must not reach the image (its CMake cache names the host's paths).
-  const std::string ignore = read_file(source_path(".dockerignore"));
-  EXPECT_NE(ignore.find("build"), std::string::npos);
+  // Built from its own context (the package), never from the tree.
+  EXPECT_EQ(dockerfile.find("COPY . "), std::string::npos);
 }
 
 }  // namespace

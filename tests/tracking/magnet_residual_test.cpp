@@ -35,7 +35,11 @@ TEST_P(MagnetResidualJacobians, AgreeWithCentralDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, MagnetResidualJacobians,
-                         ::testing::Values(Case{0.42, false}, Case{0.42, true}, Case{1.0, false}, Case{1.0, true}));
+                         ::testing::Values(Case{0.42, false}, Case{0.42, true}, Case{1.0, false}, Case{1.0, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.scale == 1.0 ? "FreeMoment" : "FixedMoment") +
+                                  (info.param.octupole ? "Octupole" : "Dipole");
+                         });
 
 }  // namespace
 }  // namespace magdot::tracking

@@ -36,7 +36,12 @@ TEST_P(UnitResidualJacobians, AgreeWithCentralDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(Sides, UnitResidualJacobians,
                          ::testing::Values(Case{true, false, 1.0}, Case{false, false, 1.0}, Case{true, true, 1.0},
-                                           Case{false, true, 1.0}, Case{true, false, 0.0}, Case{false, false, 0.0}));
+                                           Case{false, true, 1.0}, Case{true, false, 0.0}, Case{false, false, 0.0}),
+                         [](const auto& info) {
+                           return std::string(info.param.on_proximal ? "Proximal" : "Distal") +
+                                  (info.param.octupole ? "Octupole" : "Dipole") +
+                                  (info.param.omega_scale == 0.0 ? "AtStart" : "Turned");
+                         });
 
 }  // namespace
 }  // namespace magdot::tracking

@@ -2,6 +2,7 @@ add_executable(magdot
   calibrate_verb.cpp
   crlb_verb.cpp
   echo_verb.cpp
+  health_verb.cpp
   main.cpp
   progress.cpp
   recording_verb.cpp
