@@ -31,6 +31,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools             # an independent DDS for the interoperability tests
   fastdds-tools                               # the fastdds tool: Discovery Server (docs/services.md)
   dpkg-dev file lintian debootstrap           # the .deb packages, checked and installed into a fresh Debian
+  openssl                                     # magdot security: the CA, certificates, signed documents
   docker.io docker-compose                    # the image and the compose deployment, tested with a daemon of their own
 )
 

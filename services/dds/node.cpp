@@ -13,6 +13,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "common/error.h"
+#include "dds/security.h"
 
 namespace magdot::dds {
 namespace {
@@ -122,6 +123,12 @@ static void apply_liveliness_defaults(fdds::DomainParticipantQos& qos) {
 
 long middleware_oversize() { return oversize; }
 
+std::string security_hint(const std::string& what) {
+  const char* s = std::getenv("MAGDOT_SECURITY");
+  if (!s || !*s) return "";
+  return std::string(" (the identity ") + s + " may not " + what + " it: see its permissions.xml)";
+}
+
 void flush_middleware_log() { eprosima::fastdds::dds::Log::Flush(); }
 
 Node::Node(const std::string& name, int domain) : name_(name) {
@@ -141,8 +148,16 @@ Node::Node(const std::string& name, int domain) : name_(name) {
   } else if (t && *t && std::string(t) != "default") {
     fail("MAGDOT_TRANSPORT", 0, "", std::string("expected udp or default, not '") + t + "'");
   }
+  // MAGDOT_SECURITY=DIR/NAME: authenticated, access-controlled, encrypted.
+  if (const char* s = std::getenv("MAGDOT_SECURITY"); s && *s) apply_security(qos, s);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
-  if (!participant_) fail("--domain", 0, "", "cannot create a DDS participant on domain " + std::to_string(domain));
+  if (!participant_) {
+    const char* s = std::getenv("MAGDOT_SECURITY");
+    fail("--domain", 0, "", "cannot create a DDS participant on domain " + std::to_string(domain) +
+                                (s && *s ? std::string(" with the identity ") + s +
+                                               " (its certificate, key or signed permissions are refused)"
+                                         : std::string()));
+  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) fail("--domain", 0, "", "cannot create a publisher or subscriber");

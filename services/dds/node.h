@@ -26,6 +26,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "common/error.h"
 #include "magdot/client.h"
 
 namespace magdot::dds {
@@ -80,6 +81,9 @@ void request_stop();
 // cannot hold it. Armed once; elsewhere (tests in-process) it does nothing.
 inline constexpr std::chrono::milliseconds kTeardownDeadline{2500};
 void enable_exit_watchdog();
+// With DDS Security on, why an endpoint may be refused: " (the identity …
+// may not `what` it)"; empty without security.
+std::string security_hint(const std::string& what);
 void arm_exit_watchdog(const std::string& name);
 
 class Node {
@@ -127,7 +131,7 @@ class Writer {
   Writer(Node& node, const std::string& topic, Durability d = Durability::kStream) : node_(node) {
     fdds::Topic* t = node.topic(topic, fdds::TypeSupport(new PubSub()));
     writer_ = node.publisher()->create_datawriter(t, Node::writer_qos(d));
-    if (!writer_) throw std::runtime_error("cannot create a writer on " + topic);
+    if (!writer_) fail(topic, 0, "", "cannot create a writer" + security_hint("publish"));
   }
   ~Writer() {
     if (!closed_) close(std::chrono::milliseconds(0));
@@ -225,7 +229,7 @@ class Reader : private fdds::DataReaderListener {
   Reader(Node& node, const std::string& topic, Durability d = Durability::kStream) : node_(node) {
     fdds::Topic* t = node.topic(topic, fdds::TypeSupport(new PubSub()));
     reader_ = node.subscriber()->create_datareader(t, Node::reader_qos(d), this);
-    if (!reader_) throw std::runtime_error("cannot create a reader on " + topic);
+    if (!reader_) fail(topic, 0, "", "cannot create a reader" + security_hint("subscribe"));
   }
   ~Reader() {
     reader_->set_listener(nullptr);

@@ -1,6 +1,7 @@
 #include "dds/service.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include "common/build_info.h"
@@ -10,8 +11,16 @@
 
 namespace magdot::dds {
 
+void add_security_option(CLI::App& app) {
+  app.add_option_function<std::string>(
+      "--security", [](const std::string& v) { ::setenv("MAGDOT_SECURITY", v.c_str(), 1); },
+      "DDS Security identity DIR/NAME made by `magdot security add` (default: $MAGDOT_SECURITY, else none: "
+      "the domain is open)");
+}
+
 void add_service_options(CLI::App& app, ServiceOptions& o) {
   app.set_version_flag("--version", app.get_name() + " " + build_info::kVersion);
+  add_security_option(app);
   app.add_option("--domain", o.domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, client::kMaxDomain));
   app.add_option("--wait-subscribers", o.wait_subscribers,
                  "Readers of this service's output to wait for before taking input, so that nothing is "
@@ -48,7 +57,14 @@ int run_service(CLI::App& app, int argc, char** argv, const std::function<void()
   return 0;
 }
 
+void note_security(const std::string& name) {
+  if (const char* sec = std::getenv("MAGDOT_SECURITY"); !sec || !*sec)
+    std::fprintf(stderr, "%s: DDS security off: any participant on the domain reads and writes every topic "
+                         "(docs/security.md)\n", name.c_str());
+}
+
 void run_until_stopped(ServiceNode& s, const std::string& name) {
+  note_security(name);
   while (!stop_requested()) s.step(std::chrono::milliseconds(100));
   s.stop(kStopFlushDeadline);
 }

@@ -16,6 +16,12 @@ struct ServiceOptions {
 
 // Adds --domain, --wait-subscribers and --wait-timeout to `app`.
 void add_service_options(CLI::App& app, ServiceOptions& o);
+// One line on stderr when the process runs without DDS Security: the
+// domain is open to anyone who joins it.
+void note_security(const std::string& name);
+// --security DIR/NAME: the identity of `magdot security add` (sets
+// MAGDOT_SECURITY, which every participant of the process then uses).
+void add_security_option(CLI::App& app);
 
 [[noreturn]] void throw_wait_failed(const ServiceOptions& o, const std::string& topic);
 

@@ -7,6 +7,7 @@ add_executable(magdot
   progress.cpp
   recording_verb.cpp
   rig_verb.cpp
+  security_verb.cpp
   simulate_verb.cpp
   track_verbs.cpp)
 target_link_libraries(magdot PRIVATE magdot_acquisition magdot_pipeline magdot_calibration magdot_tracking magdot_common magdot_dds magdot_cli CLI11::CLI11)

@@ -13,6 +13,7 @@
 #include "common/results_csv.h"
 #include "dds/convert.h"
 #include "dds/node.h"
+#include "dds/service.h"
 #include "dds/status.h"
 #include "pipeline/time_order.h"
 #include "magdot_idl/magdotPubSubTypes.h"
@@ -216,6 +217,7 @@ void add_echo_verb(CLI::App& app) {
                   "still be written in time order (default 5)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--domain", o->domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, client::kMaxDomain));
+  dds::add_security_option(*cmd);
   cmd->callback([o] {
     dds::install_signal_handlers();
     dds::enable_exit_watchdog();

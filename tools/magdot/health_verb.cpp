@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "dds/node.h"
+#include "dds/service.h"
 #include "dds/status.h"
 #include "magdot_idl/magdotPubSubTypes.h"
 #include "verbs.h"
@@ -61,6 +62,7 @@ void add_health_verb(CLI::App& app) {
   cmd->add_option("--timeout", o->timeout_s, "Seconds to wait for the status (default 5)")->check(CLI::PositiveNumber);
   cmd->add_option("--domain", o->domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")
       ->check(CLI::Range(0, client::kMaxDomain));
+  dds::add_security_option(*cmd);
   cmd->callback([o] {
     dds::install_signal_handlers();
     dds::enable_exit_watchdog();

@@ -13,5 +13,6 @@ void add_calibrate_verb(CLI::App& app);
 void add_track_verbs(CLI::App& app);
 void add_echo_verb(CLI::App& app);
 void add_health_verb(CLI::App& app);
+void add_security_verb(CLI::App& app);
 
 }  // namespace magdot::cli

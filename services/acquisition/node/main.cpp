@@ -38,6 +38,7 @@ int service_main(int argc, char** argv) {
     std::optional<RawRecordingReader> reader;
     if (!input.empty()) reader.emplace(input, &rig);
     acquisition::AcquisitionService service(rig, speed, dds::domain_from_env(so.domain), resume);
+    dds::note_security("magdot-acquisition");
     dds::wait_for_subscribers(service.output(), so, dds::kRawTopic);
     bool signalled = false;
     try {
