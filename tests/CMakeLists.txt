@@ -76,7 +76,8 @@ magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipel
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp body_model/cadence_test.cpp LIBS magdot_body_model)
 magdot_test(deploy_test SOURCES integration/deploy_test.cpp LIBS magdot_common LABELS integration)
 magdot_test(security_test SOURCES integration/security_test.cpp LIBS magdot_common LABELS integration DDS)
-add_dependencies(security_test magdot magdot-acquisition magdot-calibration magdot-tracking)
+add_dependencies(security_test magdot magdot-acquisition magdot-calibration magdot-tracking cyclone_peer)
+target_compile_definitions(security_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_peer")
 magdot_test(compose_test SOURCES integration/compose_test.cpp LIBS magdot_body_model LABELS integration DDS)
 add_dependencies(compose_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model
                  magdot_debian_docs)
