@@ -18,10 +18,15 @@ void add_security_option(CLI::App& app) {
       "the domain is open)");
 }
 
+void add_domain_option(CLI::App& app, int& domain) {
+  app.add_option("--domain", domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")
+      ->check(CLI::Range(0, client::kMaxDomain));
+}
+
 void add_service_options(CLI::App& app, ServiceOptions& o) {
   app.set_version_flag("--version", app.get_name() + " " + build_info::kVersion);
   add_security_option(app);
-  app.add_option("--domain", o.domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, client::kMaxDomain));
+  add_domain_option(app, o.domain);
   app.add_option("--wait-subscribers", o.wait_subscribers,
                  "Readers of this service's output to wait for before taking input, so that nothing is "
                  "published before anyone listens (default 0: start at once)")

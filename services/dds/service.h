@@ -16,6 +16,8 @@ struct ServiceOptions {
 
 // Adds --domain, --wait-subscribers and --wait-timeout to `app`.
 void add_service_options(CLI::App& app, ServiceOptions& o);
+// --domain into `domain` (0..kMaxDomain; -1 leaves it to $MAGDOT_DOMAIN).
+void add_domain_option(CLI::App& app, int& domain);
 // One line on stderr when the process runs without DDS Security: the
 // domain is open to anyone who joins it.
 void note_security(const std::string& name);

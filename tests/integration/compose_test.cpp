@@ -26,12 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-RunResult sh(const std::string& command, int deadline_s = 900) {
-  return Process("/bin/sh", {"-c", command}).finish(false, deadline_s);
-}
-
-std::string build_dir() { return fs::path(MAGDOT_BIN).parent_path().parent_path().string(); }
-
 // The test's own Docker daemon, stopped (and its data root removed) when it goes.
 class Dockerd {
  public:

@@ -19,8 +19,6 @@
 namespace magdot::test {
 namespace {
 
-RunResult sh(const std::string& command) { return Process("/bin/sh", {"-c", command}).finish(false, 300); }
-
 // The graph's edges by target name, from the comments CMake writes beside
 // each edge ("// magdot_dds -> fastrtps"), and which names are programs.
 struct Graph {

@@ -22,12 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-RunResult sh(const std::string& command, int deadline_s = 900) {
-  return Process("/bin/sh", {"-c", command}).finish(false, deadline_s);
-}
-
-std::string build_dir() { return fs::path(MAGDOT_BIN).parent_path().parent_path().string(); }
-
 // A program of the fresh system, run in it (chroot) with `env` set.
 std::vector<std::string> in_root(const std::string& root, const std::vector<std::string>& env,
                                  const std::vector<std::string>& command) {
@@ -124,17 +118,11 @@ TEST(Package, DebsInstallIntoAFreshDebianAndRunTheLiveElbow) {
   ASSERT_EQ(ech.exit_code, 0) << ech.err;
   EXPECT_EQ(trk.exit_code, 0) << trk.err;
   EXPECT_EQ(calr.exit_code, 0) << calr.err;
-  const auto live = read_angles(root + "/work/live.csv"), offline = read_angles(e.replay);
-  ASSERT_EQ(live.size(), offline.size()) << ech.err << trk.err;
-  double worst = 0;
-  for (size_t i = 0; i < live.size(); ++i) {
-    ASSERT_EQ(live[i].joint, offline[i].joint);
-    ASSERT_DOUBLE_EQ(live[i].t_s, offline[i].t_s);
-    worst = std::max(worst, std::abs(live[i].theta_deg - offline[i].theta_deg));
-  }
+  const AngleMatch m = compare_angles(root + "/work/live.csv", e.replay);
+  ASSERT_EQ(m.mismatch, "") << ech.err << trk.err;
   // As in the build tree (services_test): the topics carry readings as float.
-  EXPECT_LE(worst, 2e-4);
-  std::printf("installed: %zu live angles, at most %.2g deg from the build tree's replay\n", live.size(), worst);
+  EXPECT_LE(m.worst_theta_deg, 2e-4);
+  std::printf("installed: %zu live angles, at most %.2g deg from the build tree's replay\n", m.rows, m.worst_theta_deg);
 }
 
 }  // namespace

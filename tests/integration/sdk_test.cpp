@@ -20,10 +20,6 @@ namespace {
 
 std::string domain() { return std::to_string(120 + ::getpid() % 40); }
 
-RunResult sh(const std::string& command, int deadline_s = 600) {
-  return Process("/bin/sh", {"-c", command}).finish(false, deadline_s);
-}
-
 // The subscriber `program` reading `want`'s angles from the live elbow.
 void receives_the_live_elbow(const std::string& program, const CalibratedSession& e) {
   ::setenv("MAGDOT_DOMAIN", domain().c_str(), 1);
@@ -55,17 +51,27 @@ void receives_the_live_elbow(const std::string& program, const CalibratedSession
   std::printf("%s: %d live angles, each equal to replay's\n", std::filesystem::path(program).filename().c_str(), n);
 }
 
+// This build installed into a fresh staging prefix, its path.
+std::string staged(const std::string& name) {
+  const std::string stage = scratch_dir(name);
+  const RunResult r = sh("cmake --install '" + build_dir() + "' --prefix '" + stage + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  return stage;
+}
+
+// examples/NAME built against the prefix `stage` with find_package(magdot), in `work`.
+RunResult build_example(const std::string& name, const std::string& stage, const std::string& work) {
+  return sh("cmake -S '" + source_path("examples/" + name) + "' -B '" + work + "' -DCMAKE_BUILD_TYPE=Release " +
+            "-DCMAKE_PREFIX_PATH='" + stage + "' && cmake --build '" + work + "'");
+}
+
 TEST(Sdk, AnInstalledPackageBuildsASubscriberThatReadsTheLiveAngles) {
   // An instrumented library needs the sanitizer's runtime in whatever links it.
   if (kSanitizedBuild) GTEST_SKIP() << "the installed libraries of a sanitized build are not for other programs";
   const CalibratedSession e = elbow_sweep("sdk", 4, 4, 1);
-  const std::string stage = scratch_dir("sdk_stage"), work = scratch_dir("sdk_build");
-  const std::string build = std::filesystem::path(MAGDOT_BIN).parent_path().parent_path().string();
-  RunResult r = sh("cmake --install '" + build + "' --prefix '" + stage + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::string stage = staged("sdk_stage"), work = scratch_dir("sdk_build");
   // With CMake: find_package(magdot).
-  r = sh("cmake -S '" + source_path("examples/subscriber") + "' -B '" + work + "/cmake' -DCMAKE_BUILD_TYPE=Release " +
-         "-DCMAKE_PREFIX_PATH='" + stage + "' && cmake --build '" + work + "/cmake'");
+  RunResult r = build_example("subscriber", stage, work + "/cmake");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   receives_the_live_elbow(work + "/cmake/magdot_subscriber", e);
   // With pkg-config, from the prefix the .pc file was found in.
@@ -85,12 +91,8 @@ TEST(Sdk, AnInstalledPackageBuildsASubscriberThatReadsTheLiveAngles) {
 // the bound this build's library gives, to the last printed digit.
 TEST(Sdk, AnInstalledTrackingLibraryGivesTheBuildTreesBound) {
   if (kSanitizedBuild) GTEST_SKIP() << "the installed libraries of a sanitized build are not for other programs";
-  const std::string stage = scratch_dir("sdk_tracking_stage"), work = scratch_dir("sdk_tracking_build");
-  const std::string build = std::filesystem::path(MAGDOT_BIN).parent_path().parent_path().string();
-  RunResult r = sh("cmake --install '" + build + "' --prefix '" + stage + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  r = sh("cmake -S '" + source_path("examples/bound") + "' -B '" + work + "' -DCMAKE_BUILD_TYPE=Release " +
-         "-DCMAKE_PREFIX_PATH='" + stage + "' && cmake --build '" + work + "'");
+  const std::string stage = staged("sdk_tracking_stage"), work = scratch_dir("sdk_tracking_build");
+  RunResult r = build_example("bound", stage, work);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   r = sh("'" + work + "/magdot_bound' '" + stage + "/share/magdot/rigs/elbow.yaml' elbow");
   ASSERT_EQ(r.exit_code, 0) << r.err;

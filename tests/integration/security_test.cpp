@@ -163,15 +163,9 @@ TEST(Security, TheSecuredElbowGivesReplaysAnglesAndNoOneElseReadsThem) {
   EXPECT_NE(open.wire.find("elbow_p"), std::string::npos) << open.wire.size() << " bytes captured";
 
   const ElbowRun secured = run_elbow(e, dir, "secured");
-  const auto a = read_angles(e.dir + "/secured.csv"), b = read_angles(e.replay);
-  ASSERT_EQ(a.size(), b.size()) << secured.log;
-  double worst = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].joint, b[i].joint);
-    ASSERT_DOUBLE_EQ(a[i].t_s, b[i].t_s);
-    worst = std::max(worst, std::abs(a[i].theta_deg - b[i].theta_deg));
-  }
-  EXPECT_LE(worst, 2e-4);  // as open (services_test): the topics carry readings as float
+  const AngleMatch m = compare_angles(e.dir + "/secured.csv", e.replay);
+  ASSERT_EQ(m.mismatch, "") << secured.log;
+  EXPECT_LE(m.worst_theta_deg, 2e-4);  // as open (services_test): the topics carry readings as float
   // Secured, the services say nothing of an open domain.
   EXPECT_EQ(secured.log.find("security off"), std::string::npos) << secured.log;
   // On the wire: no unit or joint id, no rig or calibration text.
@@ -193,7 +187,7 @@ TEST(Security, TheSecuredElbowGivesReplaysAnglesAndNoOneElseReadsThem) {
   std::printf("secured: %zu angles as replay's (at most %.2g deg apart); %zu bytes on the wire, no id in clear "
               "(open: 'elbow_p' at byte %zu); plain Fast DDS reader %ld samples, Cyclone reader %ld; calibration "
               "received %ld frames, the secured acquisition published %ld\n",
-              a.size(), worst, secured.wire.size(), open.wire.find("elbow_p"), secured.open_received,
+              m.rows, m.worst_theta_deg, secured.wire.size(), open.wire.find("elbow_p"), secured.open_received,
               secured.cyclone_rows, secured.calibration_received, secured.acquisition_published);
 }
 

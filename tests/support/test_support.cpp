@@ -1,11 +1,14 @@
 #include "support/test_support.h"
 
 #include "common/error.h"
+#include "common/results_csv.h"
 
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <chrono>
@@ -189,6 +192,29 @@ CalibratedSession elbow_sweep(const std::string& name, int seed, double period_s
   y << "seed: " << seed << "\nrate_hz: 50\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: " << period_s
     << ", cycles: " << cycles << "}}]}\ncalibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n";
   return simulate_and_calibrate(name, "config/rigs/elbow.yaml", y.str());
+}
+
+RunResult sh(const std::string& command, int deadline_s) {
+  return Process("/bin/sh", {"-c", command}).finish(false, deadline_s);
+}
+
+std::string build_dir() { return fs::path(MAGDOT_BIN).parent_path().parent_path().string(); }
+
+AngleMatch compare_angles(const std::string& a_csv, const std::string& b_csv) {
+  const auto a = read_angles(a_csv), b = read_angles(b_csv);
+  AngleMatch m;
+  if (a.size() != b.size())
+    m.mismatch = std::to_string(a.size()) + " rows against " + std::to_string(b.size());
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i, ++m.rows) {
+    if (a[i].joint != b[i].joint || a[i].t_s != b[i].t_s) {
+      if (m.mismatch.empty())
+        m.mismatch = "row " + std::to_string(i + 1) + ": " + a[i].joint + " at " + std::to_string(a[i].t_s) +
+                     " s against " + b[i].joint + " at " + std::to_string(b[i].t_s) + " s";
+      continue;
+    }
+    m.worst_theta_deg = std::max(m.worst_theta_deg, std::abs(a[i].theta_deg - b[i].theta_deg));
+  }
+  return m;
 }
 
 }  // namespace magdot::test

@@ -88,4 +88,18 @@ class Process {
   RunResult result_;
 };
 
+// `command` run by /bin/sh, stopped after `deadline_s`.
+RunResult sh(const std::string& command, int deadline_s = 900);
+// The build tree these tests belong to (build/, of build/bin/magdot).
+std::string build_dir();
+
+// Two angle CSVs row by row: the rows compared, the largest θ difference,
+// and what first differs in joint or time ("" when nothing does).
+struct AngleMatch {
+  size_t rows = 0;
+  double worst_theta_deg = 0.0;
+  std::string mismatch;
+};
+AngleMatch compare_angles(const std::string& a_csv, const std::string& b_csv);
+
 }  // namespace magdot::test

@@ -216,7 +216,7 @@ void add_echo_verb(CLI::App& app) {
                   "magdot/raw and magdot/calibrated: seconds of frame time a frame may come behind later ones and "
                   "still be written in time order (default 5)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--domain", o->domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")->check(CLI::Range(0, client::kMaxDomain));
+  dds::add_domain_option(*cmd, o->domain);
   dds::add_security_option(*cmd);
   cmd->callback([o] {
     dds::install_signal_handlers();

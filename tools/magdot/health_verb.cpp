@@ -60,8 +60,7 @@ void add_health_verb(CLI::App& app) {
   cmd->add_option("--max-age", o->max_age_s, "Seconds a status may be old and still count (default 5)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--timeout", o->timeout_s, "Seconds to wait for the status (default 5)")->check(CLI::PositiveNumber);
-  cmd->add_option("--domain", o->domain, "DDS domain id (default: $MAGDOT_DOMAIN, else 0)")
-      ->check(CLI::Range(0, client::kMaxDomain));
+  dds::add_domain_option(*cmd, o->domain);
   dds::add_security_option(*cmd);
   cmd->callback([o] {
     dds::install_signal_handlers();
