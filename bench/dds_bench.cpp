@@ -1,7 +1,9 @@
 // The DDS helper between two participants of this process, with Fast DDS's
 // intra-process shortcut turned off, so samples go over the transports the
 // services use between processes (shared memory and UDP): a stream of
-// ten-sensor unit frames, and one frame's latency from write to pop.
+// ten-sensor unit frames, and one frame's latency from write to pop; each
+// open (argument 0) and with DDS Security (1: authenticated, access
+// controlled, encrypted, the governance of `magdot security init`).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -9,7 +11,11 @@
 #include <chrono>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <cstdlib>
+#include <filesystem>
+
 #include "dds/node.h"
+#include "dds/security.h"
 #include "magdot_idl/magdotPubSubTypes.h"
 
 namespace {
@@ -26,11 +32,43 @@ void no_intraprocess() {
   eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(s);
 }
 
+// An identity allowed to publish and subscribe magdot/raw, made once.
+std::string bench_identity() {
+  static const std::string id = [] {
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("magdot_bench_security_" + std::to_string(::getpid()))).string();
+    std::filesystem::remove_all(dir);
+    dds::init_security(dir);
+    dds::add_identity(dir, "bench", {dds::kRawTopic}, {dds::kRawTopic});
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(
+          std::filesystem::temp_directory_path() / ("magdot_bench_security_" + std::to_string(::getpid())), ec);
+    });
+    return dir + "/bench";
+  }();
+  return id;
+}
+
+// Sets MAGDOT_SECURITY for the participants made while it stands.
+struct Secured {
+  explicit Secured(bool on) {
+    if (on) ::setenv("MAGDOT_SECURITY", bench_identity().c_str(), 1);
+  }
+  ~Secured() { ::unsetenv("MAGDOT_SECURITY"); }
+};
+
 // A writer and a reader on magdot/raw in two participants, matched.
 struct Link {
-  Link() : a("bench-a", bench_domain()), b("bench-b", bench_domain()), w(a, dds::kRawTopic), r(b, dds::kRawTopic) {
+  explicit Link(bool secured)
+      : security(secured),
+        a("bench-a", bench_domain()),
+        b("bench-b", bench_domain()),
+        w(a, dds::kRawTopic),
+        r(b, dds::kRawTopic) {
     matched = w.wait_for_readers(1, milliseconds(10000));
   }
+  Secured security;
   dds::Node a, b;
   dds::Writer<msg::UnitFramePubSubType> w;
   dds::Reader<msg::UnitFramePubSubType> r;
@@ -50,7 +88,7 @@ msg::UnitFrame frame(uint64_t seq) {
 template <typename Body>
 void with_link(benchmark::State& state, Body body) {
   no_intraprocess();
-  Link link;
+  Link link(state.range(0) == 1);
   if (!link.matched) {
     state.SkipWithError("no reader matched");
     return;
@@ -76,7 +114,7 @@ void BM_UnitFrameStream(benchmark::State& state) {
   state.counters["lost"] = static_cast<double>(r.lost());
   });
 }
-BENCHMARK(BM_UnitFrameStream)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
+BENCHMARK(BM_UnitFrameStream)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 // Latency: one frame at a time, write to pop; the median over iterations.
 void BM_UnitFrameLatency(benchmark::State& state) {
@@ -94,7 +132,7 @@ void BM_UnitFrameLatency(benchmark::State& state) {
   state.counters["median_us"] = us[us.size() / 2];
   });
 }
-BENCHMARK(BM_UnitFrameLatency)->UseRealTime()->Iterations(2000);
+BENCHMARK(BM_UnitFrameLatency)->Arg(0)->Arg(1)->UseRealTime()->Iterations(2000);
 
 }  // namespace
 

@@ -36,8 +36,10 @@ check "crlb over the elbow sweep (issue 3)" "$(value simulator_bench BM_CrlbElbo
 check "warm-started localisation, median over frames (issue 4)" "$(value tracking_bench BM_WarmStartedLocalisation/0/repeats:5_median per_frame_median_us)" "<=" 30 us
 check "replay throughput (issue 4)" "$(value tracking_bench BM_ReplayKneeGait/iterations:3 unit_frames_per_s)" ">=" 20000 "unit frames/s"
 echo "==> recorded (no target)"
-printf '  %-58s %12.4g %s\n' "DDS unit-frame stream between participants" \
-  "$(value dds_bench BM_UnitFrameStream/iterations:5/real_time frames_per_s)" "frames/s"
-printf '  %-58s %12.4g %s\n' "DDS unit-frame latency, write to pop, median" \
-  "$(value dds_bench BM_UnitFrameLatency/iterations:2000/real_time median_us)" "us"
+for mode in 0:open 1:secured; do
+  printf '  %-58s %12.4g %s\n' "DDS unit-frame stream between participants, ${mode#*:}" \
+    "$(value dds_bench "BM_UnitFrameStream/${mode%%:*}/iterations:5/real_time" frames_per_s)" "frames/s"
+  printf '  %-58s %12.4g %s\n' "DDS unit-frame latency, write to pop, median, ${mode#*:}" \
+    "$(value dds_bench "BM_UnitFrameLatency/${mode%%:*}/iterations:2000/real_time" median_us)" "us"
+done
 exit $status

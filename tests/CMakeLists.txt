@@ -78,6 +78,8 @@ magdot_test(deploy_test SOURCES integration/deploy_test.cpp LIBS magdot_common L
 magdot_test(security_test SOURCES integration/security_test.cpp LIBS magdot_common LABELS integration DDS)
 add_dependencies(security_test magdot magdot-acquisition magdot-calibration magdot-tracking cyclone_peer)
 target_compile_definitions(security_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_peer")
+magdot_test(hosts_test SOURCES integration/hosts_test.cpp LIBS magdot_common LABELS integration DDS)
+add_dependencies(hosts_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
 magdot_test(compose_test SOURCES integration/compose_test.cpp LIBS magdot_body_model LABELS integration DDS)
 add_dependencies(compose_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model
                  magdot_debian_docs)

@@ -1,12 +1,23 @@
 #include "dds/security.h"
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/rig.h"
 #include "magdot/client.h"
 
 namespace magdot::dds {
 namespace {
+
+namespace fs = std::filesystem;
 
 const char* kHeader =
     "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
@@ -27,6 +38,56 @@ std::string topics(const std::vector<std::string>& names) {
   std::string s = "<topics>";
   for (const auto& t : names) s += "<topic>" + t + "</topic>";
   return s + "</topics>";
+}
+
+// Runs openssl with `args`; throws Error with its last line of output when it fails.
+void openssl(const std::vector<std::string>& args) {
+  std::string log = (fs::temp_directory_path() / ("magdot_openssl_" + std::to_string(::getpid()))).string();
+  const pid_t pid = ::fork();
+  if (pid < 0) fail("openssl", 0, "", "cannot start it");
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>("openssl")};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (!std::freopen(log.c_str(), "w", stdout) || !std::freopen(log.c_str(), "a", stderr)) ::_exit(126);
+    ::execvp("openssl", argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  std::string last;
+  if (std::FILE* f = std::fopen(log.c_str(), "r")) {
+    char line[512];
+    while (std::fgets(line, sizeof line, f))
+      if (line[0] != '\n') last = line;
+    std::fclose(f);
+  }
+  std::remove(log.c_str());
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    if (!last.empty() && last.back() == '\n') last.pop_back();
+    fail("openssl", 0, args.empty() ? "" : args[0],
+         WIFEXITED(status) && WEXITSTATUS(status) == 127 ? "not found (apt-get install openssl)" : last);
+  }
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  AtomicFile f(path);
+  f.write(text);
+  f.commit();
+}
+
+// An S/MIME signature of `in` by the CA, as DDS Security reads documents.
+void sign(const std::string& dir, const std::string& in, const std::string& out) {
+  openssl({"smime", "-sign", "-text", "-in", in, "-out", out, "-signer", dir + "/ca.pem", "-inkey", dir + "/ca.key"});
+}
+
+std::string iso_utc(std::chrono::system_clock::time_point t) {
+  const std::time_t tt = std::chrono::system_clock::to_time_t(t);
+  std::tm tm{};
+  ::gmtime_r(&tt, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  return buf;
 }
 
 }  // namespace
@@ -99,6 +160,51 @@ void apply_security(eprosima::fastdds::dds::DomainParticipantQos& qos, const std
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
   props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
   props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+namespace {
+
+constexpr int kValidDays = 3650;
+
+// Keys are for their owner alone: the files made while it stands are 0600.
+struct PrivateFiles {
+  PrivateFiles() : old(::umask(077)) {}
+  ~PrivateFiles() { ::umask(old); }
+  mode_t old;
+};
+
+}  // namespace
+
+void init_security(const std::string& dir) {
+  fs::create_directories(dir);
+  if (fs::exists(dir + "/ca.key")) fail(dir, 0, "", "holds a certificate authority already (ca.key); not replaced");
+  const PrivateFiles private_files;
+  openssl({"ecparam", "-name", "prime256v1", "-genkey", "-noout", "-out", dir + "/ca.key"});
+  openssl({"req", "-x509", "-new", "-key", dir + "/ca.key", "-sha256", "-days", std::to_string(kValidDays), "-subj",
+           "/O=MagDot/CN=MagDot CA", "-out", dir + "/ca.pem"});
+  write_text(dir + "/governance.xml", governance_xml());
+  sign(dir, dir + "/governance.xml", dir + "/governance.p7s");
+  ::chmod((dir + "/ca.pem").c_str(), 0644);
+  ::chmod((dir + "/governance.p7s").c_str(), 0644);
+}
+
+void add_identity(const std::string& dir, const std::string& name, const std::vector<std::string>& publish,
+                  const std::vector<std::string>& subscribe) {
+  if (!valid_id(name)) fail("", 0, "NAME", "'" + name + "' is not an id ([A-Za-z0-9_.-], 1 to 32 characters)");
+  if (!fs::exists(dir + "/ca.key")) fail(dir, 0, "", "no certificate authority here (magdot security init " + dir + ")");
+  const std::string id = dir + "/" + name;
+  fs::create_directories(id);
+  const PrivateFiles private_files;
+  openssl({"ecparam", "-name", "prime256v1", "-genkey", "-noout", "-out", id + "/key.pem"});
+  openssl({"req", "-new", "-key", id + "/key.pem", "-subj", "/O=MagDot/CN=" + name, "-out", id + "/cert.csr"});
+  openssl({"x509", "-req", "-in", id + "/cert.csr", "-CA", dir + "/ca.pem", "-CAkey", dir + "/ca.key",
+           "-CAcreateserial", "-days", std::to_string(kValidDays), "-sha256", "-out", id + "/cert.pem"});
+  fs::remove(id + "/cert.csr");
+  const auto now = std::chrono::system_clock::now();
+  write_text(id + "/permissions.xml",
+             permissions_xml(name, publish, subscribe, iso_utc(now - std::chrono::hours(24)),
+                             iso_utc(now + std::chrono::hours(24 * kValidDays))));
+  sign(dir, id + "/permissions.xml", id + "/permissions.p7s");
 }
 
 }  // namespace magdot::dds

@@ -30,6 +30,17 @@ struct SecurityFiles {
 };
 SecurityFiles security_files(const std::string& dir, const std::string& name);
 
+// `magdot security init DIR`: an EC P-256 certificate authority (ca.key,
+// readable by its owner only; ca.pem) and the governance signed by it
+// (governance.p7s), through the `openssl` program. Throws Error when DIR
+// holds a CA already, or openssl fails (its last line).
+void init_security(const std::string& dir);
+// `magdot security add DIR NAME`: NAME's key and certificate (CN=NAME,
+// O=MagDot, issued by DIR's CA) and its permissions signed by the CA, in
+// DIR/NAME/. Throws Error when NAME is not an id or DIR has no CA.
+void add_identity(const std::string& dir, const std::string& name, const std::vector<std::string>& publish,
+                  const std::vector<std::string>& subscribe);
+
 // Sets the authentication (PKI-DH), access control (signed governance and
 // permissions) and cryptography (AES-GCM-GMAC) plugins for the identity
 // `path` = DIR/NAME. Throws Error naming a file that is missing.

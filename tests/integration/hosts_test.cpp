@@ -1,0 +1,196 @@
+// The services on three hosts: network namespaces of the test's own, each
+// joined by a veth pair to a bridge in a namespace of its own, addresses it
+// picks (10.77.0.1–3/24), no route out, all removed at the end. Host A runs
+// the acquisition, B calibration and tracking, C the body model and the
+// recorders; once with multicast discovery, once with multicast off and
+// the hosts as initial peers, once through a Discovery Server (`fastdds
+// discovery` on B). Each time the angles and the skeleton are the very ones
+// a single host makes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <map>
+
+#include "common/results_csv.h"
+#include "support/test_support.h"
+
+namespace magdot::test {
+namespace {
+
+constexpr int kHosts = 3;
+const char* const kAddress[kHosts] = {"10.77.0.1", "10.77.0.2", "10.77.0.3"};
+
+void ip(const std::string& args) {
+  const RunResult r = sh("ip " + args + " 2>&1");
+  if (r.exit_code != 0) throw std::runtime_error("ip " + args + ": " + r.out);
+}
+
+// The three hosts and their bridge, removed when it goes.
+class Hosts {
+ public:
+  Hosts() : tag_(std::to_string(::getpid() % 100000)) {
+    ip("netns add " + bridge());
+    ip("-n " + bridge() + " link add br0 type bridge");
+    ip("-n " + bridge() + " link set br0 up");
+    for (int h = 0; h < kHosts; ++h) {
+      const std::string ns = name(h), in = "mdv" + std::to_string(h) + tag_, out = "mdb" + std::to_string(h) + tag_;
+      ip("netns add " + ns);
+      ip("link add " + in + " type veth peer name " + out);
+      ip("link set " + in + " netns " + ns);
+      ip("link set " + out + " netns " + bridge());
+      ip("-n " + bridge() + " link set " + out + " master br0 up");
+      ip("-n " + ns + " addr add " + kAddress[h] + "/24 dev " + in);
+      ip("-n " + ns + " link set " + in + " up");
+      ip("-n " + ns + " link set lo up");
+      // Multicast stays on the link: the only route is the host's own /24 and this.
+      ip("-n " + ns + " route add 224.0.0.0/4 dev " + in);
+    }
+  }
+  ~Hosts() {
+    for (int h = 0; h < kHosts; ++h) sh("ip netns del " + name(h) + " 2>/dev/null");
+    sh("ip netns del " + bridge() + " 2>/dev/null");
+  }
+  std::string name(int h) const { return "md" + std::string(1, static_cast<char>('a' + h)) + tag_; }
+  std::string bridge() const { return "mdx" + tag_; }
+
+ private:
+  std::string tag_;
+};
+
+// The Fast DDS profile of host `h` for a discovery mode: UDP alone (no
+// shared memory: the namespaces share /dev/shm, which would bypass the
+// network). No interface whitelist: a host has only its loopback and its
+// veth, and Fast DDS 2.9's clients of a Discovery Server find no one with
+// one (measured).
+std::string profile(const std::string& mode, int h) {
+  std::string builtin;
+  if (mode == "peers") {
+    builtin = "<metatrafficUnicastLocatorList><locator><udpv4><address>" + std::string(kAddress[h]) +
+              "</address></udpv4></locator></metatrafficUnicastLocatorList><initialPeersList>";
+    for (const char* a : kAddress) builtin += "<locator><udpv4><address>" + std::string(a) + "</address></udpv4></locator>";
+    builtin += "</initialPeersList>";
+  } else if (mode == "server") {
+    builtin = "<discovery_config><discoveryProtocol>SUPER_CLIENT</discoveryProtocol><discoveryServersList>"
+              "<RemoteServer prefix=\"44.53.00.5f.45.50.52.4f.53.49.4d.41\"><metatrafficUnicastLocatorList>"
+              "<locator><udpv4><address>" + std::string(kAddress[1]) + "</address><port>11811</port></udpv4></locator>"
+              "</metatrafficUnicastLocatorList></RemoteServer></discoveryServersList></discovery_config>";
+  }
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
+         "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles><transport_descriptors>"
+         "<transport_descriptor><transport_id>veth</transport_id><type>UDPv4</type>"
+         "<maxInitialPeersRange>32</maxInitialPeersRange>"
+         "</transport_descriptor></transport_descriptors><participant profile_name=\"host\" is_default_profile=\"true\">"
+         "<rtps><userTransports><transport_id>veth</transport_id></userTransports><useBuiltinTransports>false"
+         "</useBuiltinTransports><builtin>" + builtin + "</builtin></rtps></participant></profiles></dds>\n";
+}
+
+// skeleton.csv's rows by their text after the time's column pair (t_s, body).
+std::map<std::string, std::string> skeleton_rows(const std::string& path) {
+  std::map<std::string, std::string> rows;
+  for (const auto& r : csv_rows(path)) {
+    std::string rest;
+    for (size_t i = 3; i < r.size(); ++i) rest += r[i] + ",";
+    rows[r.at(0) + "," + r.at(2)] = rest;
+  }
+  return rows;
+}
+
+const CalibratedSession& body() {
+  static const CalibratedSession b = simulate_and_calibrate(
+      "hosts_body", "config/rigs/body.yaml",
+      "seed: 8\nrate_hz: 50\nduration_s: 4\n"
+      "motions:\n"
+      "  knee_l: [{gait: {style: walk, duration_s: 4}}]\n  knee_r: [{gait: {style: walk, duration_s: 4}}]\n"
+      "  elbow_l: [{sweep: {from_deg: 10, to_deg: 45, period_s: 1, cycles: 4}}]\n"
+      "  elbow_r: [{sweep: {from_deg: 45, to_deg: 10, period_s: 1, cycles: 4}}]\n"
+      "calibration: {bias_s: 5, thermal_s: 120, iron_s: 60}\n");
+  return b;
+}
+
+struct HostRun {
+  std::string angles, skeleton, log;
+};
+
+// The body on hosts A (acquisition), B (calibration, tracking) and C (body
+// model, recorders); `ns` empty: all on this host's loopback.
+HostRun run_body(const std::string& mode, const Hosts* hosts) {
+  const CalibratedSession& e = body();
+  const std::string dir = scratch_dir("hosts_" + mode);
+  const std::string domain = std::to_string(20 + ::getpid() % 30);
+  std::vector<std::string> env_of(kHosts);
+  for (int h = 0; h < kHosts; ++h) {
+    const std::string xml = dir + "/host" + std::to_string(h) + ".xml";
+    write_file(xml, profile(mode, h));
+    env_of[h] = "FASTRTPS_DEFAULT_PROFILES_FILE=" + (hosts ? xml : source_path("tests/support/fastdds_loopback.xml"));
+  }
+  const std::string bin = build_dir() + "/bin/";
+  auto on = [&](int h, const std::string& program, std::vector<std::string> args) {
+    std::vector<std::string> argv;
+    if (hosts) argv = {"netns", "exec", hosts->name(h)};
+    argv.insert(argv.end(), {"/usr/bin/env", env_of[h], "MAGDOT_DOMAIN=" + domain, program});
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  };
+  const std::string launcher = hosts ? "/usr/sbin/ip" : "/usr/bin/env";
+  auto start = [&](int h, const std::string& program, std::vector<std::string> args) {
+    std::vector<std::string> argv = on(h, bin + program, std::move(args));
+    if (!hosts) argv.erase(argv.begin());  // env directly
+    return std::make_unique<Process>(launcher, argv);
+  };
+  std::unique_ptr<Process> server;
+  if (mode == "server" && hosts)
+    server = std::make_unique<Process>(
+        "/usr/sbin/ip", std::vector<std::string>{"netns", "exec", hosts->name(1), "/usr/bin/env", "-u",
+                                                 "FASTRTPS_DEFAULT_PROFILES_FILE", "fastdds", "discovery", "-i", "0",
+                                                 "-l", kAddress[1], "-p", "11811"});
+  HostRun run;
+  auto angles = start(2, "magdot", {"echo", "magdot/joint_angles", "--idle", "3", "--timeout", "120", "--out",
+                                    dir + "/angles.csv"});
+  auto skeleton = start(2, "magdot", {"echo", "magdot/skeleton", "--idle", "3", "--timeout", "120", "--out",
+                                      dir + "/skeleton.csv"});
+  auto body_model = start(2, "magdot-body-model", {"--rig", e.rig, "--wait-subscribers", "1", "--wait-timeout", "60"});
+  auto tracking = start(1, "magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "2", "--wait-timeout", "60"});
+  auto calibration = start(1, "magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--wait-subscribers", "1",
+                                                     "--wait-timeout", "60"});
+  auto acquisition = start(0, "magdot-acquisition", {"--rig", e.rig, "--input", e.session, "--speed", "1",
+                                                     "--wait-subscribers", "1", "--wait-timeout", "60"});
+  const RunResult acq = acquisition->finish(false, 120);
+  const RunResult ang = angles->finish(false, 150), skel = skeleton->finish(false, 150);
+  const RunResult bm = body_model->finish(true, 10), trk = tracking->finish(true, 10),
+                  cal = calibration->finish(true, 10);
+  if (server) server->finish(true, 10);
+  run.log = acq.err + cal.err + trk.err + bm.err + ang.err + skel.err;
+  run.angles = dir + "/angles.csv";
+  run.skeleton = dir + "/skeleton.csv";
+  return run;
+}
+
+TEST(Hosts, ThreeHostsInEveryDiscoveryModeGiveTheSingleHostsSkeleton) {
+  if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
+  const HostRun one = run_body("single", nullptr);
+  const AngleMatch m1 = compare_angles(one.angles, body().replay);
+  ASSERT_EQ(m1.mismatch, "") << one.log;
+  // Readings travel as float: the body's angles agree with replay's to 2e-3°.
+  EXPECT_LE(m1.worst_theta_deg, 2e-3);
+  std::printf("one host: %zu angles, at most %.2g deg from replay's\n", m1.rows, m1.worst_theta_deg);
+  const auto single = skeleton_rows(one.skeleton);
+  ASSERT_GT(single.size(), 150u * 12) << one.log;
+  Hosts hosts;
+  for (const std::string mode : {"multicast", "peers", "server"}) {
+    const HostRun r = run_body(mode, &hosts);
+    // The very numbers of the single host.
+    const AngleMatch m = compare_angles(r.angles, one.angles);
+    EXPECT_EQ(m.mismatch, "") << mode << "\n" << r.log;
+    EXPECT_EQ(m.worst_theta_deg, 0.0) << mode;
+    const auto got = skeleton_rows(r.skeleton);
+    size_t same = 0;
+    for (const auto& [key, rest] : got) same += single.count(key) && single.at(key) == rest;
+    EXPECT_EQ(got.size(), single.size()) << mode << "\n" << r.log;
+    EXPECT_EQ(same, single.size()) << mode;
+    std::printf("%s: %zu angles as on one host (at most %.2g deg apart), %zu of %zu skeleton rows as on one host\n",
+                mode.c_str(), m.rows, m.worst_theta_deg, same, single.size());
+  }
+}
+
+}  // namespace
+}  // namespace magdot::test
