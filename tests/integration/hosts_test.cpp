@@ -112,8 +112,9 @@ struct HostRun {
 };
 
 // The body on hosts A (acquisition), B (calibration, tracking) and C (body
-// model, recorders); `ns` empty: all on this host's loopback.
-HostRun run_body(const std::string& mode, const Hosts* hosts) {
+// model, recorders); `hosts` null: all on this host's loopback. With `sec`,
+// each program runs as its identity of that `magdot security` directory.
+HostRun run_body(const std::string& mode, const Hosts* hosts, const std::string& sec = "") {
   const CalibratedSession& e = body();
   const std::string dir = scratch_dir("hosts_" + mode);
   const std::string domain = std::to_string(20 + ::getpid() % 30);
@@ -132,7 +133,8 @@ HostRun run_body(const std::string& mode, const Hosts* hosts) {
     return argv;
   };
   const std::string launcher = hosts ? "/usr/sbin/ip" : "/usr/bin/env";
-  auto start = [&](int h, const std::string& program, std::vector<std::string> args) {
+  auto start = [&](int h, const std::string& program, std::vector<std::string> args, const std::string& who) {
+    if (!sec.empty()) args.insert(args.end(), {"--security", sec + "/" + who});
     std::vector<std::string> argv = on(h, bin + program, std::move(args));
     if (!hosts) argv.erase(argv.begin());  // env directly
     return std::make_unique<Process>(launcher, argv);
@@ -145,15 +147,17 @@ HostRun run_body(const std::string& mode, const Hosts* hosts) {
                                                  "-l", kAddress[1], "-p", "11811"});
   HostRun run;
   auto angles = start(2, "magdot", {"echo", "magdot/joint_angles", "--idle", "3", "--timeout", "120", "--out",
-                                    dir + "/angles.csv"});
+                                    dir + "/angles.csv"}, "recorder");
   auto skeleton = start(2, "magdot", {"echo", "magdot/skeleton", "--idle", "3", "--timeout", "120", "--out",
-                                      dir + "/skeleton.csv"});
-  auto body_model = start(2, "magdot-body-model", {"--rig", e.rig, "--wait-subscribers", "1", "--wait-timeout", "60"});
-  auto tracking = start(1, "magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "2", "--wait-timeout", "60"});
+                                      dir + "/skeleton.csv"}, "recorder");
+  auto body_model = start(2, "magdot-body-model", {"--rig", e.rig, "--wait-subscribers", "1", "--wait-timeout", "60"},
+                          "body_model");
+  auto tracking = start(1, "magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "2", "--wait-timeout", "60"},
+                        "tracking");
   auto calibration = start(1, "magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--wait-subscribers", "1",
-                                                     "--wait-timeout", "60"});
+                                                     "--wait-timeout", "60"}, "calibration");
   auto acquisition = start(0, "magdot-acquisition", {"--rig", e.rig, "--input", e.session, "--speed", "1",
-                                                     "--wait-subscribers", "1", "--wait-timeout", "60"});
+                                                     "--wait-subscribers", "1", "--wait-timeout", "60"}, "acquisition");
   const RunResult acq = acquisition->finish(false, 120);
   const RunResult ang = angles->finish(false, 150), skel = skeleton->finish(false, 150);
   const RunResult bm = body_model->finish(true, 10), trk = tracking->finish(true, 10),
@@ -165,9 +169,28 @@ HostRun run_body(const std::string& mode, const Hosts* hosts) {
   return run;
 }
 
+const HostRun& one_host() {
+  static const HostRun one = run_body("single", nullptr);
+  return one;
+}
+
+// Every angle and skeleton row of `r` equal to the single host's.
+void same_as_one_host(const HostRun& r, const std::string& what) {
+  const AngleMatch m = compare_angles(r.angles, one_host().angles);
+  EXPECT_EQ(m.mismatch, "") << what << "\n" << r.log;
+  EXPECT_EQ(m.worst_theta_deg, 0.0) << what;
+  const auto single = skeleton_rows(one_host().skeleton), got = skeleton_rows(r.skeleton);
+  size_t same = 0;
+  for (const auto& [key, rest] : got) same += single.count(key) && single.at(key) == rest;
+  EXPECT_EQ(got.size(), single.size()) << what << "\n" << r.log;
+  EXPECT_EQ(same, single.size()) << what;
+  std::printf("%s: %zu angles as on one host (at most %.2g deg apart), %zu of %zu skeleton rows as on one host\n",
+              what.c_str(), m.rows, m.worst_theta_deg, same, single.size());
+}
+
 TEST(Hosts, ThreeHostsInEveryDiscoveryModeGiveTheSingleHostsSkeleton) {
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
-  const HostRun one = run_body("single", nullptr);
+  const HostRun& one = one_host();
   const AngleMatch m1 = compare_angles(one.angles, body().replay);
   ASSERT_EQ(m1.mismatch, "") << one.log;
   // Readings travel as float: the body's angles agree with replay's to 2e-3°.
@@ -176,20 +199,32 @@ TEST(Hosts, ThreeHostsInEveryDiscoveryModeGiveTheSingleHostsSkeleton) {
   const auto single = skeleton_rows(one.skeleton);
   ASSERT_GT(single.size(), 150u * 12) << one.log;
   Hosts hosts;
-  for (const std::string mode : {"multicast", "peers", "server"}) {
-    const HostRun r = run_body(mode, &hosts);
-    // The very numbers of the single host.
-    const AngleMatch m = compare_angles(r.angles, one.angles);
-    EXPECT_EQ(m.mismatch, "") << mode << "\n" << r.log;
-    EXPECT_EQ(m.worst_theta_deg, 0.0) << mode;
-    const auto got = skeleton_rows(r.skeleton);
-    size_t same = 0;
-    for (const auto& [key, rest] : got) same += single.count(key) && single.at(key) == rest;
-    EXPECT_EQ(got.size(), single.size()) << mode << "\n" << r.log;
-    EXPECT_EQ(same, single.size()) << mode;
-    std::printf("%s: %zu angles as on one host (at most %.2g deg apart), %zu of %zu skeleton rows as on one host\n",
-                mode.c_str(), m.rows, m.worst_theta_deg, same, single.size());
+  for (const std::string mode : {"multicast", "peers", "server"}) same_as_one_host(run_body(mode, &hosts), mode);
+}
+
+// The body secured, one identity per program, on the three hosts: the
+// open single host's very angles and skeleton.
+TEST(Hosts, TheSecuredBodyOnThreeHostsGivesTheOpenOnesSkeleton) {
+  if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
+  const std::string sec = scratch_dir("hosts_security") + "/domain";
+  RunResult r = run_magdot({"security", "init", sec});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::vector<std::string>> identities = {
+      {"acquisition", "magdot/raw,magdot/status", "magdot/stream_position"},
+      {"calibration", "magdot/calibrated,magdot/calibration,magdot/status,magdot/stream_position", "magdot/raw"},
+      {"tracking", "magdot/joint_angles,magdot/magnet_pose,magdot/status", "magdot/calibrated,magdot/calibration"},
+      {"body_model", "magdot/skeleton,magdot/status", "magdot/joint_angles"},
+      {"recorder", "", "magdot/joint_angles,magdot/skeleton"}};
+  for (const auto& id : identities) {
+    std::vector<std::string> args{"security", "add", sec, id[0], "--subscribe", id[2]};
+    if (!id[1].empty()) args.insert(args.end(), {"--publish", id[1]});
+    r = run_magdot(args);
+    ASSERT_EQ(r.exit_code, 0) << id[0] << ": " << r.err;
   }
+  Hosts hosts;
+  const HostRun secured = run_body("multicast", &hosts, sec);
+  EXPECT_EQ(secured.log.find("security off"), std::string::npos) << secured.log;
+  same_as_one_host(secured, "secured, multicast");
 }
 
 }  // namespace
