@@ -61,9 +61,33 @@ std::map<std::pair<long long, std::string>, Eigen::Vector3d> read_skeleton(const
   return out;
 }
 
-TEST(Compose, TheBodyDemoRunsInContainersAndItsSkeletonSitsWhereTheBodyWas) {
-  if (::geteuid() != 0) GTEST_SKIP() << "the test's own Docker daemon needs root";
-  if (kSanitizedBuild) GTEST_SKIP() << "the image holds the Release build's package";
+// The identities of the compose file's security override (docs/security.md),
+// readable by the image's user `uid`.
+std::string make_identities(const std::string& dir, const std::string& uid) {
+  EXPECT_EQ(run_magdot({"security", "init", dir}).exit_code, 0);
+  const std::vector<std::vector<std::string>> identities = {
+      {"acquisition", "magdot/raw,magdot/status", "magdot/stream_position"},
+      {"calibration", "magdot/calibrated,magdot/calibration,magdot/status,magdot/stream_position", "magdot/raw"},
+      {"tracking", "magdot/joint_angles,magdot/magnet_pose,magdot/status", "magdot/calibrated,magdot/calibration"},
+      {"body_model", "magdot/skeleton,magdot/status", "magdot/joint_angles"},
+      {"recorder", "", "magdot/joint_angles,magdot/skeleton"},
+      {"health", "", "magdot/status"}};
+  for (const auto& id : identities) {
+    std::vector<std::string> args{"security", "add", dir, id[0], "--subscribe", id[2]};
+    if (!id[1].empty()) args.insert(args.end(), {"--publish", id[1]});
+    const RunResult r = run_magdot(args);
+    EXPECT_EQ(r.exit_code, 0) << id[0] << ": " << r.err;
+  }
+  // The services read their keys as the image's user; the CA's key stays root's.
+  EXPECT_EQ(sh("chown -R " + uid + " '" + dir + "' && chown root '" + dir + "/ca.key' && chmod 755 '" + dir + "'")
+                .exit_code,
+            0);
+  return dir;
+}
+
+// The body demo in containers, open or (with `secured`) with the compose
+// file's security override.
+void run_compose(bool secured) {
   Dockerd docker;
   ASSERT_TRUE(docker.ready()) << "dockerd did not come up";
   const std::string tag = "magdot:test-" + std::to_string(::getpid());
@@ -77,17 +101,25 @@ TEST(Compose, TheBodyDemoRunsInContainersAndItsSkeletonSitsWhereTheBodyWas) {
          " sh -c 'id -un; command -v g++ c++ cc gcc || true'");
   EXPECT_EQ(r.out, "magdot\n") << r.err;
 
+  const std::string uid = sh(docker.env() + "/usr/bin/docker run --rm --network none " + tag + " id -u").out;
+  const std::string sec = secured ? make_identities(scratch_dir("compose_security") + "/domain",
+                                                    uid.substr(0, uid.find('\n')))
+                                  : "";
   const std::string data = scratch_dir("compose_data");
   fs::permissions(data, fs::perms::all);  // the image's user writes there
   const std::string domain = std::to_string(100 + ::getpid() % 60);
   const std::string project = "magdot_test_" + std::to_string(::getpid());
-  const std::string compose = docker.env() + "MAGDOT_IMAGE=" + tag + " MAGDOT_DATA='" + data + "' MAGDOT_DOMAIN=" +
-                              domain + " /usr/bin/docker-compose -p " + project + " -f '" +
-                              source_path("deploy/docker-compose.yml") + "' ";
+  const std::string compose =
+      docker.env() + "MAGDOT_IMAGE=" + tag + " MAGDOT_DATA='" + data + "' MAGDOT_DOMAIN=" + domain +
+      (secured ? " MAGDOT_SECURITY_DIR='" + sec + "'" : std::string()) + " /usr/bin/docker-compose -p " + project +
+      " -f '" + source_path("deploy/docker-compose.yml") + "' " +
+      (secured ? "-f '" + source_path("deploy/docker-compose.secure.yml") + "' " : std::string());
   // The host's reader, on loopback like the containers (the test's profile).
   const std::string host_skeleton = data + "/host_skeleton.csv";
-  Process echo("magdot", {"echo", "magdot/skeleton", "--domain", domain, "--idle", "10", "--timeout", "600", "--out",
-                          host_skeleton});
+  std::vector<std::string> echo_args{"echo", "magdot/skeleton", "--domain", domain, "--idle", "10", "--timeout", "600",
+                                     "--out", host_skeleton};
+  if (secured) echo_args.insert(echo_args.end(), {"--security", sec + "/recorder"});
+  Process echo("magdot", echo_args);
   r = sh(compose + "up -d 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   // The recorders end 10 s after the last skeleton.
@@ -114,6 +146,7 @@ TEST(Compose, TheBodyDemoRunsInContainersAndItsSkeletonSitsWhereTheBodyWas) {
   r = sh(docker.env() + "/usr/bin/docker ps -aq");
   EXPECT_EQ(r.out, "") << "containers left after down";
   EXPECT_NE(logs.find("acquisition: received="), std::string::npos) << logs;
+  EXPECT_EQ(logs.find("security off") == std::string::npos, secured) << logs;
 
   // The skeleton read on the host against the simulator's body: the truth
   // angles through the same body model.
@@ -147,9 +180,9 @@ TEST(Compose, TheBodyDemoRunsInContainersAndItsSkeletonSitsWhereTheBodyWas) {
   std::sort(err_mm.begin(), err_mm.end());
   auto pct = [&](double p) { return err_mm[static_cast<size_t>(p / 100.0 * (err_mm.size() - 1))]; };
   const double median = pct(50);
-  std::printf("containers: %zu skeletons read on the host; segment position against the truth: median %.2f mm, "
+  std::printf("containers%s: %zu skeletons read on the host; segment position against the truth: median %.2f mm, "
               "p90 %.2f, p95 %.2f, p99 %.2f, p99.9 %.2f, worst %.2f mm\n",
-              segments_per_stamp.size(), median, pct(90), pct(95), pct(99), pct(99.9), err_mm.back());
+              secured ? " (secured)" : "", segments_per_stamp.size(), median, pct(90), pct(95), pct(99), pct(99.9), err_mm.back());
   for (const auto& [segment, worst] : worst_by_segment) std::printf("  %s: worst %.1f mm\n", segment.c_str(), worst);
   // A segment's place is its joint centre: the hands and shanks carry the
   // errors of the two joints above them, and a skeleton is made when the
@@ -158,6 +191,20 @@ TEST(Compose, TheBodyDemoRunsInContainersAndItsSkeletonSitsWhereTheBodyWas) {
   // p95 33 mm; the rare outlier is a joint's own (a restart of its track).
   EXPECT_LT(median, 5.0);
   EXPECT_LT(pct(95), 50.0);
+}
+
+TEST(Compose, TheBodyDemoRunsInContainersAndItsSkeletonSitsWhereTheBodyWas) {
+  if (::geteuid() != 0) GTEST_SKIP() << "the test's own Docker daemon needs root";
+  if (kSanitizedBuild) GTEST_SKIP() << "the image holds the Release build's package";
+  run_compose(false);
+}
+
+// The same with the security override: one identity per service, mounted
+// read-only; the host reads the skeleton as the recorder identity.
+TEST(Compose, TheSecuredBodyDemoRunsInContainersToo) {
+  if (::geteuid() != 0) GTEST_SKIP() << "the test's own Docker daemon needs root";
+  if (kSanitizedBuild) GTEST_SKIP() << "the image holds the Release build's package";
+  run_compose(true);
 }
 
 }  // namespace
