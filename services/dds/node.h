@@ -221,6 +221,8 @@ class Writer {
 // reports lost or rejected are counted too.
 // Samples a Reader queues at most: 100 s of the ten-joint body at 50 Hz.
 inline constexpr size_t kMaxQueued = 100000;
+// Transit times a Reader keeps for latency_us(): the first 2^18 samples.
+inline constexpr size_t kMaxLatencies = 1u << 18;
 
 template <typename PubSub>
 class Reader : private fdds::DataReaderListener {
@@ -271,6 +273,18 @@ class Reader : private fdds::DataReaderListener {
   // Samples the middleware reported lost, and refused.
   long lost() const { return lost_; }
   long rejected() const { return rejected_; }
+  // The p-quantile (0..1) of the samples' transit, from their writer's
+  // source time stamp to their arrival here (µs, both this machine's wall
+  // clock or, across machines, clocks in sync); -1 before any sample. Over
+  // the first kMaxLatencies samples.
+  double latency_us(double p) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (latency_us_.empty()) return -1.0;
+    std::vector<float> v = latency_us_;
+    const size_t k = static_cast<size_t>(p * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+  }
   int matched() const {
     fdds::SubscriptionMatchedStatus st;
     reader_->get_subscription_matched_status(st);
@@ -293,6 +307,9 @@ class Reader : private fdds::DataReaderListener {
       }
       queue_.push_back(s);
       ++received_;
+      if (latency_us_.size() < kMaxLatencies)
+        latency_us_.push_back(static_cast<float>(
+            static_cast<double>(info.reception_timestamp.to_ns() - info.source_timestamp.to_ns()) * 1e-3));
       any = true;
     }
     if (any) ready_.notify_one();
@@ -308,9 +325,10 @@ class Reader : private fdds::DataReaderListener {
 
   Node& node_;
   fdds::DataReader* reader_ = nullptr;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<Sample> queue_;
+  std::vector<float> latency_us_;
   std::atomic<long> received_{0}, popped_{0}, lost_{0}, rejected_{0}, overflowed_{0};
 };
 

@@ -148,6 +148,9 @@ std::string format_counters(const std::string& service, const Counters& c) {
   append_by(s, "lost", c.lost_after);
   append_by(s, "lost", c.lost_before);
   if (c.unacknowledged > 0) s += " lost.unacknowledged=" + std::to_string(c.unacknowledged);
+  if (c.latency_p50_us >= 0)
+    s += " latency.p50_us=" + std::to_string(std::lround(c.latency_p50_us)) +
+         " latency.p99_us=" + std::to_string(std::lround(c.latency_p99_us));
   s += " unaccounted=" + std::to_string(c.unaccounted());
   if (!c.last_error.empty()) s += " (last refusal: " + c.last_error + ")";
   return s;

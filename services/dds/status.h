@@ -37,6 +37,8 @@ struct Counters {
   std::string last_error;
   int64_t stream_stamp_ns = 0;  // newest frame time handled
   Count sessions = 0;           // upstream sessions seen
+  // The input's transit, its writer's time stamp to arrival (µs; -1: none).
+  double latency_p50_us = -1, latency_p99_us = -1;
 
   // Counts a refused sample under `reason`: the message is kept as
   // last_error, the first few also go to stderr, one line each, so a bad
@@ -103,6 +105,14 @@ void count_input(Counters& c, const Reader<PubSub>& in, const SequenceGaps& gaps
   c.dropped_by["overflow"] = static_cast<Count>(in.overflowed());
   c.received = static_cast<Count>(in.popped()) + c.dropped_by["overflow"] + c.dropped_by["at stop"];
   c.sessions = gaps.sessions();
+}
+
+// The input's transit times into `c`, for the final counts (a sort of
+// what the reader kept: not for every step).
+template <typename PubSub>
+void count_latency(Counters& c, const Reader<PubSub>& in) {
+  c.latency_p50_us = in.latency_us(0.5);
+  c.latency_p99_us = in.latency_us(0.99);
 }
 
 class StatusReporter {

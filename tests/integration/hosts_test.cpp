@@ -109,6 +109,8 @@ const CalibratedSession& body() {
 
 struct HostRun {
   std::string angles, skeleton, log;
+  // Transit p50/p99 (µs) of each hop, by the stage it arrives at.
+  std::map<std::string, std::pair<long, long>> latency;
 };
 
 // The body on hosts A (acquisition), B (calibration, tracking) and C (body
@@ -164,6 +166,9 @@ HostRun run_body(const std::string& mode, const Hosts* hosts, const std::string&
                   cal = calibration->finish(true, 10);
   if (server) server->finish(true, 10);
   run.log = acq.err + cal.err + trk.err + bm.err + ang.err + skel.err;
+  for (const auto& [stage, err] : {std::pair<std::string, std::string>{"calibration", cal.err}, {"tracking", trk.err},
+                                   {"body_model", bm.err}})
+    run.latency[stage] = {count_in(err, stage, "latency.p50_us"), count_in(err, stage, "latency.p99_us")};
   run.angles = dir + "/angles.csv";
   run.skeleton = dir + "/skeleton.csv";
   return run;
@@ -184,8 +189,12 @@ void same_as_one_host(const HostRun& r, const std::string& what) {
   for (const auto& [key, rest] : got) same += single.count(key) && single.at(key) == rest;
   EXPECT_EQ(got.size(), single.size()) << what << "\n" << r.log;
   EXPECT_EQ(same, single.size()) << what;
-  std::printf("%s: %zu angles as on one host (at most %.2g deg apart), %zu of %zu skeleton rows as on one host\n",
-              what.c_str(), m.rows, m.worst_theta_deg, same, single.size());
+  std::printf("%s: %zu angles as on one host (at most %.2g deg apart), %zu of %zu skeleton rows as on one host; "
+              "transit p50/p99: raw A->B %ld/%ld us, calibrated B->B %ld/%ld us, angles B->C %ld/%ld us\n",
+              what.c_str(), m.rows, m.worst_theta_deg, same, single.size(), r.latency.at("calibration").first,
+              r.latency.at("calibration").second, r.latency.at("tracking").first, r.latency.at("tracking").second,
+              r.latency.at("body_model").first, r.latency.at("body_model").second);
+  for (const auto& [stage, l] : r.latency) EXPECT_GT(l.first, 0) << what << ": no transit measured at " << stage;
 }
 
 TEST(Hosts, ThreeHostsInEveryDiscoveryModeGiveTheSingleHostsSkeleton) {
@@ -195,7 +204,11 @@ TEST(Hosts, ThreeHostsInEveryDiscoveryModeGiveTheSingleHostsSkeleton) {
   ASSERT_EQ(m1.mismatch, "") << one.log;
   // Readings travel as float: the body's angles agree with replay's to 2e-3°.
   EXPECT_LE(m1.worst_theta_deg, 2e-3);
-  std::printf("one host: %zu angles, at most %.2g deg from replay's\n", m1.rows, m1.worst_theta_deg);
+  std::printf("one host: %zu angles, at most %.2g deg from replay's; transit p50/p99: raw %ld/%ld us, calibrated "
+              "%ld/%ld us, angles %ld/%ld us\n",
+              m1.rows, m1.worst_theta_deg, one.latency.at("calibration").first, one.latency.at("calibration").second,
+              one.latency.at("tracking").first, one.latency.at("tracking").second, one.latency.at("body_model").first,
+              one.latency.at("body_model").second);
   const auto single = skeleton_rows(one.skeleton);
   ASSERT_GT(single.size(), 150u * 12) << one.log;
   Hosts hosts;

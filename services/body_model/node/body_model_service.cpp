@@ -121,6 +121,7 @@ void BodyModelService::stop(std::chrono::milliseconds deadline) {
   c_.dropped_by["at stop"] = in_.detach();
   c_.unacknowledged = static_cast<dds::Count>(out_.close(deadline));
   sync();
+  dds::count_latency(c_, in_);
   if (unsent_ > 0) std::fprintf(stderr, "magdot-body-model: %llu skeletons not sent\n", unsent_);
   status_.final(c_);
 }

@@ -72,6 +72,7 @@ void CalibrationService::stop(std::chrono::milliseconds deadline) {
   c_.dropped_by["at stop"] = in_.detach();
   c_.unacknowledged = static_cast<dds::Count>(out_.close(deadline));
   sync();
+  dds::count_latency(c_, in_);
   status_.final(c_);
 }
 

@@ -143,6 +143,7 @@ void TrackingService::stop(std::chrono::milliseconds deadline) {
   poses_out_.close(std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(
                                                               end - std::chrono::steady_clock::now())));
   sync();
+  dds::count_latency(c_, in_);
   if (stage_)
     std::fprintf(stderr, "magdot-tracking: %s, %llu out of time order, %llu came after a later frame of their unit\n",
                  pipeline::format_counts(stage_->counts()).c_str(), static_cast<unsigned long long>(order_->late()),
