@@ -243,6 +243,32 @@ std::vector<Case> cases() {
   add("calibrate show", "YAML syntax",
       [](auto d) { return std::vector<std::string>{"calibrate", "show", put(d, "in.yaml", "units: [\n")}; },
       "^magdot: DIR/in\\.yaml:\\d+: YAML syntax");
+  // calibrate skin: its windows and joint
+  auto skin = [&](std::string joint, std::string zero, std::string landmark) {
+    return [&f, joint, zero, landmark](auto d) {
+      // The case's own names for the rig and the recording, so the refusal reads the same anywhere.
+      fs::create_symlink(f.session, d + "/s.csv");
+      return std::vector<std::string>{"calibrate", "skin", "--rig", put(d, "r.yaml", read_file(f.rig)), "--cal", f.cal,
+                                      "--input", d + "/s.csv",
+                                      "--joint", joint, "--zero", zero, "--landmark", landmark, "--out",
+                                      out(d, "cal.yaml")};
+    };
+  };
+  add("calibrate skin", "an unknown joint", skin("knee", "0:1", "2:3:90"), "^magdot: DIR/r\\.yaml: --joint: unknown joint 'knee'$");
+  add("calibrate skin", "a window ending before it starts", skin("elbow", "3:1", "2:3:90"),
+      "^magdot: --zero: the window must end after it starts$");
+  add("calibrate skin", "a landmark angle NaN", skin("elbow", "0:1", "2:3:nan"),
+      "^magdot: --landmark: '2:3:nan' is not of the form T2:T3:DEG$");
+  add("calibrate skin", "a window past the recording", skin("elbow", "1000:1001", "1002:1003:90"),
+      "^magdot: DIR/s\\.csv: --zero: only 0 estimates of 'elbow' in the window$");
+  // echo: refused before any participant is made
+  add("echo", "an unknown topic", [](auto d) { return std::vector<std::string>{"echo", "magdot/nothing", "--out", out(d)}; },
+      "^magdot: TOPIC: magdot/nothing not in \\{", 105);
+  add("echo", "--timeout -1", [](auto d) { return std::vector<std::string>{"echo", "magdot/joint_angles", "--timeout", "-1", "--out", out(d)}; },
+      "^magdot: --timeout: Value -1 not in range 0", 105);
+  add("echo", "--out in a missing directory",
+      [](auto d) { return std::vector<std::string>{"echo", "magdot/joint_angles", "--timeout", "1", "--out", d + "/none/x.csv"}; },
+      "^magdot: DIR/none/x\\.csv: cannot write: No such file or directory$");
   // localize and replay: the old output stays
   for (const char* verb : {"localize", "replay"}) {
     add(verb, "missing input",
@@ -354,6 +380,24 @@ TEST(Limits, EveryBadInputIsRefusedInOneLineAndDestroysNothing) {
     EXPECT_EQ(have, table) << doc_path << " is not the measured table: run MAGDOT_UPDATE_DOCS=1 ctest -R Limits";
   }
   std::printf("%d bad inputs, each refused in one line, nothing destroyed\n", n);
+}
+
+// crlb streams its bound frame by frame: half an hour of the elbow at 200 Hz
+// (360 001 frames) in the memory of a few, under the address-space limit.
+TEST(Limits, CrlbOfALongScenarioStaysInFlatMemory) {
+  const std::string dir = scratch_dir("limits_crlb");
+  const std::string scenario = put(dir, "long.yaml",
+                                   "rate_hz: 200\nmotions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 4, "
+                                   "cycles: 450}}]}\n");
+  std::vector<std::string> args{"--as=" + std::to_string(kAddressSpace_MB << 20)};
+  if (kSanitized) args[0] = "--core=0";
+  args.insert(args.end(), {MAGDOT_BIN, "crlb", "--rig", files().rig, "--scenario", scenario, "--out", dir + "/b.csv"});
+  const RunResult r = Process("/usr/bin/prlimit", args).finish(false, 600);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(csv_rows(dir + "/b.csv").size(), 360001u);
+  EXPECT_LT(r.peak_rss_kb, kMaxRss_MB * 1024);
+  std::printf("crlb over 360001 frames: peak RSS %.1f MB (limit %ld MB, address space %ld MB)\n",
+              r.peak_rss_kb / 1024.0, kMaxRss_MB, kAddressSpace_MB);
 }
 
 }  // namespace

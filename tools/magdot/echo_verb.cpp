@@ -9,6 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/csv.h"
 #include "common/error.h"
+#include "common/limits.h"
 #include "common/recording.h"
 #include "common/results_csv.h"
 #include "dds/convert.h"
@@ -208,14 +209,15 @@ void add_echo_verb(CLI::App& app) {
   cmd->add_option("--out", o->out, "File to write (default -: standard output)");
   cmd->add_option("--count", o->count, "Stop after this many samples (default 0: no limit)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--idle", o->idle_s, "Stop when no sample came for this many seconds, after the first")
-      ->check(CLI::NonNegativeNumber);
+  // Spans of time: up to the day any span of MagDot may take (limits.h).
+  const CLI::Range span(0.0, limits::kMaxDuration_s);
+  cmd->add_option("--idle", o->idle_s, "Stop when no sample came for this many seconds, after the first")->check(span);
   cmd->add_option("--timeout", o->timeout_s, "Stop after this many seconds in all (default 0: no limit)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(span);
   cmd->add_option("--reorder-window", o->reorder_window_s,
                   "magdot/raw and magdot/calibrated: seconds of frame time a frame may come behind later ones and "
                   "still be written in time order (default 5)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(span);
   dds::add_domain_option(*cmd, o->domain);
   dds::add_security_option(*cmd);
   cmd->callback([o] {
