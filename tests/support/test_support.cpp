@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <chrono>
 #include <filesystem>
+#include <map>
 #include <thread>
 #include <fstream>
 #include <sstream>
@@ -201,19 +202,26 @@ RunResult sh(const std::string& command, int deadline_s) {
 std::string build_dir() { return fs::path(MAGDOT_BIN).parent_path().parent_path().string(); }
 
 AngleMatch compare_angles(const std::string& a_csv, const std::string& b_csv) {
-  const auto a = read_angles(a_csv), b = read_angles(b_csv);
+  // Rows by (time, joint): a recorder writes the joints of one frame time in
+  // the order they arrived.
+  std::map<std::pair<long long, std::string>, double> b;
+  for (const auto& r : read_angles(b_csv)) b[{std::llround(r.t_s * 1e6), r.joint}] = r.theta_deg;
   AngleMatch m;
-  if (a.size() != b.size())
-    m.mismatch = std::to_string(a.size()) + " rows against " + std::to_string(b.size());
-  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i, ++m.rows) {
-    if (a[i].joint != b[i].joint || a[i].t_s != b[i].t_s) {
+  size_t rows = 0;
+  for (const auto& r : read_angles(a_csv)) {
+    ++rows;
+    const auto it = b.find({std::llround(r.t_s * 1e6), r.joint});
+    if (it == b.end()) {
       if (m.mismatch.empty())
-        m.mismatch = "row " + std::to_string(i + 1) + ": " + a[i].joint + " at " + std::to_string(a[i].t_s) +
-                     " s against " + b[i].joint + " at " + std::to_string(b[i].t_s) + " s";
+        m.mismatch = "row " + std::to_string(rows) + ": " + r.joint + " at " + std::to_string(r.t_s) + " s, not in " +
+                     b_csv;
       continue;
     }
-    m.worst_theta_deg = std::max(m.worst_theta_deg, std::abs(a[i].theta_deg - b[i].theta_deg));
+    ++m.rows;
+    m.worst_theta_deg = std::max(m.worst_theta_deg, std::abs(r.theta_deg - it->second));
   }
+  if (m.mismatch.empty() && rows != b.size())
+    m.mismatch = std::to_string(rows) + " rows against " + std::to_string(b.size());
   return m;
 }
 

@@ -93,8 +93,10 @@ RunResult sh(const std::string& command, int deadline_s = 900);
 // The build tree these tests belong to (build/, of build/bin/magdot).
 std::string build_dir();
 
-// Two angle CSVs row by row: the rows compared, the largest θ difference,
-// and what first differs in joint or time ("" when nothing does).
+// Two angle CSVs row by row, matched by time and joint (whatever their
+// order): the rows compared, the largest θ difference, and the first row of
+// `a_csv` that `b_csv` lacks or a difference in the number of rows ("" when
+// the two hold the same rows).
 struct AngleMatch {
   size_t rows = 0;
   double worst_theta_deg = 0.0;

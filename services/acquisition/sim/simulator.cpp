@@ -100,8 +100,12 @@ void Simulator::run_session(SimulationSink& sink) {
   size_t next_remount = 0;
   auto remount = [&] {
     for (const auto& j : rig_.joints) {
-      Eigen::Vector3d w(normal_(rng_), normal_(rng_), normal_(rng_));
-      Eigen::Vector3d d(normal_(rng_), normal_(rng_), normal_(rng_));
+      // One draw after the other, z first: the order of a constructor's
+      // arguments is the compiler's to choose (gcc drew these z, y, x), and a
+      // seed must give the same session whatever compiled it.
+      Eigen::Vector3d w, d;
+      for (Eigen::Vector3d* v : {&w, &d})
+        for (int a = 2; a >= 0; --a) (*v)[a] = normal_(rng_);
       skin[j.distal] = {rot_vec(w * deg2rad(sc_.remount_deg)), d * sc_.remount_mm};
     }
   };
