@@ -9,7 +9,7 @@ double thermal_factor(const UnitCalibration& u, int sensor, int axis, double tem
   return 1.0 + (*u.k_per_C)[sensor][axis] * (temp_C - u.t_ref_C);
 }
 
-FrameCorrector::FrameCorrector(const Rig& rig, const Calibration* cal) : rig_(rig), cal_(cal) {}
+FrameCorrector::FrameCorrector(const Rig&, const Calibration* cal) : cal_(cal) {}
 
 void FrameCorrector::apply(UnitFrame& frame) const {
   for (auto& r : frame.readings) {

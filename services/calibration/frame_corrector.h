@@ -23,7 +23,6 @@ class FrameCorrector {
   void apply(UnitFrame& frame) const;
 
  private:
-  const Rig& rig_;
   const Calibration* cal_;
   SensorModel model_;
 };
