@@ -64,20 +64,7 @@ std::map<std::pair<long long, std::string>, Eigen::Vector3d> read_skeleton(const
 // The identities of the compose file's security override (docs/security.md),
 // readable by the image's user `uid`.
 std::string make_identities(const std::string& dir, const std::string& uid) {
-  EXPECT_EQ(run_magdot({"security", "init", dir}).exit_code, 0);
-  const std::vector<std::vector<std::string>> identities = {
-      {"acquisition", "magdot/raw,magdot/status", "magdot/stream_position"},
-      {"calibration", "magdot/calibrated,magdot/calibration,magdot/status,magdot/stream_position", "magdot/raw"},
-      {"tracking", "magdot/joint_angles,magdot/magnet_pose,magdot/status", "magdot/calibrated,magdot/calibration"},
-      {"body_model", "magdot/skeleton,magdot/status", "magdot/joint_angles"},
-      {"recorder", "", "magdot/joint_angles,magdot/skeleton"},
-      {"health", "", "magdot/status"}};
-  for (const auto& id : identities) {
-    std::vector<std::string> args{"security", "add", dir, id[0], "--subscribe", id[2]};
-    if (!id[1].empty()) args.insert(args.end(), {"--publish", id[1]});
-    const RunResult r = run_magdot(args);
-    EXPECT_EQ(r.exit_code, 0) << id[0] << ": " << r.err;
-  }
+  make_security_domain(dir);
   // The services read their keys as the image's user; the CA's key stays root's.
   EXPECT_EQ(sh("chown -R " + uid + " '" + dir + "' && chown root '" + dir + "/ca.key' && chmod 755 '" + dir + "'")
                 .exit_code,

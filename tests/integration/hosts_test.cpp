@@ -219,21 +219,7 @@ TEST(Hosts, ThreeHostsInEveryDiscoveryModeGiveTheSingleHostsSkeleton) {
 // open single host's very angles and skeleton.
 TEST(Hosts, TheSecuredBodyOnThreeHostsGivesTheOpenOnesSkeleton) {
   if (::geteuid() != 0) GTEST_SKIP() << "network namespaces need root";
-  const std::string sec = scratch_dir("hosts_security") + "/domain";
-  RunResult r = run_magdot({"security", "init", sec});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::vector<std::vector<std::string>> identities = {
-      {"acquisition", "magdot/raw,magdot/status", "magdot/stream_position"},
-      {"calibration", "magdot/calibrated,magdot/calibration,magdot/status,magdot/stream_position", "magdot/raw"},
-      {"tracking", "magdot/joint_angles,magdot/magnet_pose,magdot/status", "magdot/calibrated,magdot/calibration"},
-      {"body_model", "magdot/skeleton,magdot/status", "magdot/joint_angles"},
-      {"recorder", "", "magdot/joint_angles,magdot/skeleton"}};
-  for (const auto& id : identities) {
-    std::vector<std::string> args{"security", "add", sec, id[0], "--subscribe", id[2]};
-    if (!id[1].empty()) args.insert(args.end(), {"--publish", id[1]});
-    r = run_magdot(args);
-    ASSERT_EQ(r.exit_code, 0) << id[0] << ": " << r.err;
-  }
+  const std::string sec = make_security_domain(scratch_dir("hosts_security") + "/domain");
   Hosts hosts;
   const HostRun secured = run_body("multicast", &hosts, sec);
   EXPECT_EQ(secured.log.find("security off"), std::string::npos) << secured.log;

@@ -134,26 +134,9 @@ ElbowRun run_elbow(const CalibratedSession& e, const std::string& sec, const std
 TEST(Security, TheSecuredElbowGivesReplaysAnglesAndNoOneElseReadsThem) {
   const CalibratedSession e = elbow_sweep("security", 7, 4, 1);
   const std::string dir = scratch_dir("security_ca") + "/domain";
-  RunResult r = run_magdot({"security", "init", dir});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  struct Identity {
-    const char *name, *publish, *subscribe;
-  };
-  for (const Identity& id : {Identity{"acquisition", "magdot/raw,magdot/status", "magdot/stream_position"},
-                             Identity{"calibration", "magdot/calibrated,magdot/calibration,magdot/status,"
-                                                     "magdot/stream_position", "magdot/raw"},
-                             Identity{"tracking", "magdot/joint_angles,magdot/magnet_pose,magdot/status",
-                                      "magdot/calibrated,magdot/calibration"},
-                             Identity{"recorder", "", "magdot/joint_angles"},
-                             Identity{"snoop", "", "magdot/status"}}) {
-    std::vector<std::string> args{"security", "add", dir, id.name};
-    if (*id.publish) args.insert(args.end(), {"--publish", id.publish});
-    args.insert(args.end(), {"--subscribe", id.subscribe});
-    r = run_magdot(args);
-    ASSERT_EQ(r.exit_code, 0) << id.name << ": " << r.err;
-  }
+  make_security_domain(dir);
   // A second init never replaces the CA.
-  r = run_magdot({"security", "init", dir});
+  const RunResult r = run_magdot({"security", "init", dir});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("not replaced"), std::string::npos) << r.err;
 

@@ -201,6 +201,28 @@ RunResult sh(const std::string& command, int deadline_s) {
 
 std::string build_dir() { return fs::path(MAGDOT_BIN).parent_path().parent_path().string(); }
 
+std::string make_security_domain(const std::string& dir) {
+  auto run = [](const std::vector<std::string>& args) {
+    const RunResult r = run_magdot(args);
+    if (r.exit_code != 0) throw std::runtime_error("magdot " + args[0] + " " + args[1] + " failed: " + r.err);
+  };
+  run({"security", "init", dir});
+  const std::vector<std::vector<std::string>> identities = {
+      {"acquisition", "magdot/raw,magdot/status", "magdot/stream_position"},
+      {"calibration", "magdot/calibrated,magdot/calibration,magdot/status,magdot/stream_position", "magdot/raw"},
+      {"tracking", "magdot/joint_angles,magdot/magnet_pose,magdot/status", "magdot/calibrated,magdot/calibration"},
+      {"body_model", "magdot/skeleton,magdot/status", "magdot/joint_angles"},
+      {"recorder", "", "magdot/joint_angles,magdot/skeleton"},
+      {"health", "", "magdot/status"},
+      {"snoop", "", "magdot/status"}};
+  for (const auto& id : identities) {
+    std::vector<std::string> args{"security", "add", dir, id[0], "--subscribe", id[2]};
+    if (!id[1].empty()) args.insert(args.end(), {"--publish", id[1]});
+    run(args);
+  }
+  return dir;
+}
+
 AngleMatch compare_angles(const std::string& a_csv, const std::string& b_csv) {
   // Rows by (time, joint): a recorder writes the joints of one frame time in
   // the order they arrived.

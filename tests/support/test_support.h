@@ -93,6 +93,13 @@ RunResult sh(const std::string& command, int deadline_s = 900);
 // The build tree these tests belong to (build/, of build/bin/magdot).
 std::string build_dir();
 
+// `magdot security init DIR`, then one identity per program of the data
+// flow (docs/security.md): acquisition, calibration, tracking, body_model,
+// recorder (reads the angles and the skeleton), health (reads the status),
+// and snoop (reads the status only: valid, but not for the angles). Throws
+// when a step fails. Returns DIR.
+std::string make_security_domain(const std::string& dir);
+
 // Two angle CSVs row by row, matched by time and joint (whatever their
 // order): the rows compared, the largest θ difference, and the first row of
 // `a_csv` that `b_csv` lacks or a difference in the number of rows ("" when
