@@ -269,6 +269,19 @@ std::vector<Case> cases() {
   add("echo", "--out in a missing directory",
       [](auto d) { return std::vector<std::string>{"echo", "magdot/joint_angles", "--timeout", "1", "--out", d + "/none/x.csv"}; },
       "^magdot: DIR/none/x\\.csv: cannot write: No such file or directory$");
+  // health and security: refused before any participant or key is made
+  add("health", "--max-age -1",
+      [](auto) { return std::vector<std::string>{"health", "tracking", "--max-age", "-1"}; },
+      "^magdot: --max-age: Value -1 not in range", 105);
+  add("security add", "no authority in DIR",
+      [](auto d) { return std::vector<std::string>{"security", "add", d + "/none", "tracking", "--subscribe", "magdot/raw"}; },
+      "^magdot: DIR/none: no certificate authority here \\(magdot security init DIR/none\\)$");
+  add("security add", "a name that is not an id",
+      [](auto d) { return std::vector<std::string>{"security", "add", d, "a b", "--subscribe", "magdot/raw"}; },
+      "^magdot: NAME: 'a b' is not an id");
+  add("security add", "a topic not of MagDot",
+      [](auto d) { return std::vector<std::string>{"security", "add", d, "tracking", "--subscribe", "rt/chatter"}; },
+      "^magdot: --subscribe: 'rt/chatter' is not a magdot/ topic$");
   // localize and replay: the old output stays
   for (const char* verb : {"localize", "replay"}) {
     add(verb, "missing input",

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "common/limits.h"
 #include "dds/node.h"
 #include "dds/service.h"
 #include "dds/status.h"
@@ -57,9 +58,9 @@ void add_health_verb(CLI::App& app) {
   auto* cmd = app.add_subcommand("health", "Exit 0 when a service's magdot/status is fresh and shows no loss");
   cmd->add_option("SERVICE", o->service, "The service's status name: acquisition, calibration, tracking, body_model")
       ->required();
-  cmd->add_option("--max-age", o->max_age_s, "Seconds a status may be old and still count (default 5)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--timeout", o->timeout_s, "Seconds to wait for the status (default 5)")->check(CLI::PositiveNumber);
+  const CLI::Range span(0.001, limits::kMaxDuration_s);  // up to the day any span may take
+  cmd->add_option("--max-age", o->max_age_s, "Seconds a status may be old and still count (default 5)")->check(span);
+  cmd->add_option("--timeout", o->timeout_s, "Seconds to wait for the status (default 5)")->check(span);
   dds::add_domain_option(*cmd, o->domain);
   dds::add_security_option(*cmd);
   cmd->callback([o] {
