@@ -145,8 +145,8 @@ HostRun run_body(const std::string& mode, const Hosts* hosts, const std::string&
   if (mode == "server" && hosts)
     server = std::make_unique<Process>(
         "/usr/sbin/ip", std::vector<std::string>{"netns", "exec", hosts->name(1), "/usr/bin/env", "-u",
-                                                 "FASTRTPS_DEFAULT_PROFILES_FILE", "fastdds", "discovery", "-i", "0",
-                                                 "-l", kAddress[1], "-p", "11811"});
+                                                 "FASTRTPS_DEFAULT_PROFILES_FILE", "/usr/bin/fast-discovery-server",
+                                                 "-i", "0", "-l", kAddress[1], "-p", "11811"});
   HostRun run;
   auto angles = start(2, "magdot", {"echo", "magdot/joint_angles", "--idle", "3", "--timeout", "120", "--out",
                                     dir + "/angles.csv"}, "recorder");
@@ -164,6 +164,8 @@ HostRun run_body(const std::string& mode, const Hosts* hosts, const std::string&
   const RunResult ang = angles->finish(false, 150), skel = skeleton->finish(false, 150);
   const RunResult bm = body_model->finish(true, 10), trk = tracking->finish(true, 10),
                   cal = calibration->finish(true, 10);
+  // The server itself, not `fastdds discovery`'s wrapper, which would leave
+  // it running when stopped.
   if (server) server->finish(true, 10);
   run.log = acq.err + cal.err + trk.err + bm.err + ang.err + skel.err;
   for (const auto& [stage, err] : {std::pair<std::string, std::string>{"calibration", cal.err}, {"tracking", trk.err},
