@@ -31,6 +31,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(idl)
+add_subdirectory(firmware)
 add_subdirectory(tools/cli)
 add_subdirectory(sdk)
 add_subdirectory(services)

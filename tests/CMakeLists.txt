@@ -103,3 +103,6 @@ add_dependencies(interop_test cyclone_peer cyclone_oversize magdot magdot-acquis
 
 # The parsers' fuzz targets (tests/fuzz/).
 add_subdirectory(fuzz)
+magdot_test(firmware_test
+  SOURCES firmware/protocol_test.cpp firmware/driver_test.cpp firmware/serial_link_test.cpp
+  LIBS magdot_firmware_emulator magdot_acquisition_serial)

@@ -6,8 +6,17 @@ add_library(magdot_acquisition STATIC
   sim/simulator.cpp)
 target_link_libraries(magdot_acquisition PUBLIC magdot_common)
 
+# Units on serial lines (firmware/PROTOCOL.md): decoding, clock alignment,
+# conversion to unit frames.
+add_library(magdot_acquisition_serial STATIC
+  serial/stream_decoder.cpp
+  serial/unit_clocks.cpp
+  serial/serial_port.cpp
+  serial/serial_source.cpp)
+target_link_libraries(magdot_acquisition_serial PUBLIC magdot_common magdot_dds magdot_firmware_protocol)
+
 # The service over DDS (node/), a thin main over it.
 add_library(magdot_acquisition_node STATIC node/acquisition_service.cpp)
-target_link_libraries(magdot_acquisition_node PUBLIC magdot_acquisition magdot_dds)
+target_link_libraries(magdot_acquisition_node PUBLIC magdot_acquisition magdot_acquisition_serial magdot_dds)
 add_executable(magdot-acquisition node/main.cpp)
 target_link_libraries(magdot-acquisition PRIVATE magdot_acquisition_node)

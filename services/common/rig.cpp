@@ -175,6 +175,12 @@ const Unit* Rig::find_unit(const std::string& id) const {
   return nullptr;
 }
 
+const Unit* Rig::find_hardware_id(long hardware_id) const {
+  for (const auto& u : units)
+    if (u.hardware_id == hardware_id) return &u;
+  return nullptr;
+}
+
 const Joint* Rig::find_joint(const std::string& id) const {
   for (const auto& j : joints)
     if (j.id == id) return &j;
@@ -216,6 +222,7 @@ Unit parse_unit(const YamlContext& y, const YAML::Node& n, const std::string& ke
     *value = y.number_or(m, name, k + ".magnet." + name, *value);
     if (!(*value > 0)) y.fail(m[name], k + ".magnet." + name, "must be > 0");
   }
+  if (n["hardware_id"]) u.hardware_id = y.integer(n["hardware_id"], k + ".hardware_id", 1, 65535);
   return u;
 }
 
@@ -236,6 +243,15 @@ static Rig parse_rig_document(const std::string& text, const std::string& name) 
     if (unit_ids.count(u.id)) y.fail(units[i]["id"], "units[" + std::to_string(i) + "].id", "duplicate unit id '" + u.id + "'");
     unit_ids[u.id] = i;
     rig.units.push_back(std::move(u));
+  }
+  std::map<long, std::string> hardware_ids;
+  for (size_t i = 0; i < rig.units.size(); ++i) {
+    Unit& u = rig.units[i];
+    if (u.hardware_id == 0) u.hardware_id = static_cast<long>(i) + 1;
+    const auto [it, fresh] = hardware_ids.emplace(u.hardware_id, u.id);
+    if (!fresh)
+      y.fail(units[i]["hardware_id"] ? units[i]["hardware_id"] : units[i]["id"], "units[" + u.id + "].hardware_id",
+             "hardware id " + std::to_string(u.hardware_id) + " is also unit '" + it->second + "''s");
   }
   const YAML::Node joints = root["joints"] ? root["joints"] : YAML::Node(YAML::NodeType::Sequence);
   if (!joints.IsSequence()) y.fail(joints, "joints", "expected a list");

@@ -29,6 +29,9 @@ struct Unit {
   std::string id;
   std::vector<Eigen::Vector3d> sensors_mm;  // index = sensor number
   Magnet magnet;
+  // The id its firmware puts in every frame (firmware/PROTOCOL.md), 1..65535;
+  // the optional key `hardware_id`, else its place in the rig (1 for the first).
+  long hardware_id = 0;
 };
 
 struct Joint {
@@ -47,6 +50,7 @@ struct Rig {
   YAML::Node document;  // the whole file, for consumers of keys SPEC leaves open
 
   const Unit* find_unit(const std::string& id) const;
+  const Unit* find_hardware_id(long hardware_id) const;
   const Joint* find_joint(const std::string& id) const;
   // Index of the unit, or throws Error naming the id.
   size_t unit_index(const std::string& id) const;

@@ -148,6 +148,7 @@ std::string format_counters(const std::string& service, const Counters& c) {
   append_by(s, "lost", c.lost_after);
   append_by(s, "lost", c.lost_before);
   if (c.unacknowledged > 0) s += " lost.unacknowledged=" + std::to_string(c.unacknowledged);
+  append_by(s, "link", c.link);
   if (c.latency_p50_us >= 0)
     s += " latency.p50_us=" + std::to_string(std::lround(c.latency_p50_us)) +
          " latency.p99_us=" + std::to_string(std::lround(c.latency_p99_us));

@@ -37,6 +37,9 @@ struct Counters {
   std::string last_error;
   int64_t stream_stamp_ns = 0;  // newest frame time handled
   Count sessions = 0;           // upstream sessions seen
+  // What a source's lines noticed that are not samples (a serial link's
+  // CRC errors and resynchronisations): reported, outside the balance.
+  std::map<std::string, Count> link;
   // The input's transit, its writer's time stamp to arrival (µs; -1: none).
   double latency_p50_us = -1, latency_p99_us = -1;
 

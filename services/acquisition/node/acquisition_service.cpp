@@ -83,6 +83,18 @@ void AcquisitionService::frame(const UnitFrame& f) {
   status_.tick(c_);
 }
 
+void AcquisitionService::refuse(const std::string& reason, const std::string& message) {
+  ++c_.received;
+  c_.refuse("magdot-acquisition", reason, message);
+  status_.tick(c_);
+}
+
+void AcquisitionService::count_source(const std::string& key, dds::Count lost,
+                                      const std::map<std::string, dds::Count>& link) {
+  c_.lost_before[key] = lost;
+  c_.link = link;
+}
+
 void AcquisitionService::stop(std::chrono::milliseconds deadline) {
   c_.unacknowledged = static_cast<dds::Count>(out_.close(deadline));
   status_.final(c_);

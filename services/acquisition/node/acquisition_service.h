@@ -22,6 +22,10 @@ struct Stopped {};
 
 class AcquisitionService : public sim::SimulationSink {
  public:
+  // The pace of a source that paces itself (units on serial lines): each
+  // frame goes out as it comes.
+  static constexpr double kLive = -1.0;
+
   // `resume`: continue the stream of a run that stopped, after the last
   // frame of each unit that arrived downstream (magdot/stream_position,
   // which calibration holds): the same session, the next numbers, only the
@@ -31,6 +35,12 @@ class AcquisitionService : public sim::SimulationSink {
   uint64_t session() const { return session_; }
   // Publishes one frame when it is due; throws Stopped on a signal.
   void frame(const UnitFrame& f) override;
+  // A frame the source refused (bad input, by reason): received, counted.
+  void refuse(const std::string& reason, const std::string& message);
+  // What the source lost before this service received it (`key`: "link",
+  // frames the units numbered that never came) and what its lines noticed
+  // (CRC errors, resynchronisations: not frames, so outside the balance).
+  void count_source(const std::string& key, dds::Count lost, const std::map<std::string, dds::Count>& link);
   // The source ended, or a signal: flushes within `deadline`, counts what
   // the readers had not acknowledged by then, reports.
   void stop(std::chrono::milliseconds deadline);
