@@ -106,3 +106,5 @@ add_subdirectory(fuzz)
 magdot_test(firmware_test
   SOURCES firmware/protocol_test.cpp firmware/driver_test.cpp firmware/serial_link_test.cpp
   LIBS magdot_firmware_emulator magdot_acquisition_serial)
+magdot_test(serial_test SOURCES integration/serial_test.cpp LIBS magdot_common LABELS integration DDS)
+add_dependencies(serial_test magdot magdot-device-sim magdot-acquisition magdot-calibration magdot-tracking)

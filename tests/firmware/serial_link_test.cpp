@@ -94,8 +94,8 @@ TEST(StreamDecoder, GarbageTruncationAndJoiningMidStreamResyncOnTheNextFrame) {
   EXPECT_EQ(late.decoder.counts().resyncs, 0u);
 }
 
-// Two units 200 ppm apart over ten minutes, received with a jittery delay
-// and now and then held up: after the first second each frame lands on the
+// Two units 200 ppm apart over ten minutes, received with a jittery delay,
+// now and then held up, two seconds of them in one burst: after the first second each frame lands on the
 // reference's time base within 2.5 ms (the host's jitter, magnified by the
 // speed-up, while the fit learns), within 0.5 ms after a minute. Without the fit their stamps part by 120 ms, far
 // beyond the half period (31 ms at 16 Hz) that pairing allows.
@@ -111,7 +111,8 @@ TEST(UnitClocks, TwoUnitsTwoHundredPpmApartStayPairedForTenMinutes) {
     const double t = k * period;
     const uint64_t a_us = std::llround((t + offset_a) * (1 + drift_a) * 1e6);
     const uint64_t b_us = std::llround((t + offset_b) * (1 + drift_b) * 1e6);
-    auto host = [&] { return t / speed + delay(rng) + (u(rng) < 0.01 ? 0.05 : 0.0); };
+    // A stall of the host: two seconds of frames wait in the port's buffer and come at once.
+    auto host = [&] { return (t > 100 && t < 102 ? 102 : t) / speed + delay(rng) + (u(rng) < 0.01 ? 0.05 : 0.0); };
     const double ta = clocks.align("a", a_us, host());
     const double tb = clocks.align("b", b_us, host());
     if (k > 16) worst = std::max(worst, std::abs(tb - ta));

@@ -150,6 +150,8 @@ bool Process::wait_for_output(const std::string& text, int deadline_s) {
   return false;
 }
 
+std::string Process::output() const { return read_file(out_path_); }
+
 void Process::signal(int sig) {
   if (!done_) ::kill(pid_, sig);
 }

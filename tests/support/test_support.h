@@ -77,6 +77,8 @@ class Process {
   // Waits until its standard output holds `text` (true), it ends, or
   // `deadline_s` pass (false).
   bool wait_for_output(const std::string& text, int deadline_s);
+  // Its standard output so far.
+  std::string output() const;
   // Sends `sig` to it while it runs.
   void signal(int sig);
   int pid() const { return pid_; }

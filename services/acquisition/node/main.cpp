@@ -19,11 +19,13 @@ namespace {
 
 void run_serial(const Rig& rig, const std::vector<std::string>& devices, long baud, const dds::ServiceOptions& so,
                 bool resume) {
-  acquisition::serial::SerialSource source(rig, devices, baud);
   acquisition::AcquisitionService service(rig, acquisition::AcquisitionService::kLive, dds::domain_from_env(so.domain),
                                           resume);
   dds::note_security("magdot-acquisition");
   dds::wait_for_subscribers(service.output(), so, dds::kRawTopic);
+  // Opened once someone listens: what a unit sends before is not held in a
+  // backlog that would arrive in one burst (and say nothing of its clock).
+  acquisition::serial::SerialSource source(rig, devices, baud);
   auto count = [&] {
     const acquisition::serial::LinkCounts l = source.link();
     service.count_source("link", source.missing(),

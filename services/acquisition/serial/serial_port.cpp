@@ -65,9 +65,9 @@ SerialPort::~SerialPort() {
 
 long SerialPort::read_some(uint8_t* buf, std::size_t cap) {
   const ssize_t n = ::read(fd_, buf, cap);
-  if (n > 0) return n;
-  if (n < 0 && (errno == EAGAIN || errno == EINTR)) return 0;
-  return -1;  // 0: end of file; EIO: the other side of a pty closed
+  if (n >= 0) return n;  // raw with VMIN 0: 0 is "nothing yet", not an end
+  if (errno == EAGAIN || errno == EINTR) return 0;
+  return -1;  // EIO: the other side of a pty closed, the device went away
 }
 
 }  // namespace magdot::acquisition::serial

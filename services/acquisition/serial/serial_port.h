@@ -19,7 +19,8 @@ class SerialPort {
   int fd() const { return fd_; }
   const std::string& device() const { return device_; }
   // Reads what is there: the bytes read, 0 for none yet, -1 when the device
-  // has closed (the unit unplugged, the emulator ended).
+  // has gone (the unit unplugged, the emulator ended; a hang-up with
+  // nothing left to read is the caller's to see, from poll).
   long read_some(uint8_t* buf, std::size_t cap);
 
  private:

@@ -67,10 +67,33 @@ SerialSource::SerialSource(const Rig& rig, const std::vector<std::string>& devic
   }
 }
 
-void SerialSource::on_frame(const DecodedFrame& d, const std::string& device, const FrameSink& frame,
-                            const RefusalSink& refused) {
+void SerialSource::on_frame(const DecodedFrame& d, size_t line, const FrameSink& frame, const RefusalSink& refused) {
+  const double host_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (!reference_known_) {
+    const Unit* unit = rig_.find_hardware_id(d.header.unit_id);
+    const bool waited_enough = !waiting_.empty() && host_s - waiting_.front().host_s > kReferenceWait_s;
+    if (unit && (line == 0 || waited_enough)) {
+      clocks_.set_reference(line == 0 ? unit->id : rig_.find_hardware_id(waiting_.front().frame.header.unit_id)->id);
+      reference_known_ = true;
+      std::vector<Waiting> w;
+      w.swap(waiting_);
+      if (line != 0) {  // the first heard is the reference: it goes first
+        for (const auto& x : w) handle(x.frame, x.line, x.host_s, frame, refused);
+        return handle(d, line, host_s, frame, refused);
+      }
+      handle(d, line, host_s, frame, refused);
+      for (const auto& x : w) handle(x.frame, x.line, x.host_s, frame, refused);
+      return;
+    }
+    if (unit) return waiting_.push_back(Waiting{d, line, host_s});
+  }
+  handle(d, line, host_s, frame, refused);
+}
+
+void SerialSource::handle(const DecodedFrame& d, size_t line, double host_s, const FrameSink& frame,
+                          const RefusalSink& refused) {
   const auto now = std::chrono::steady_clock::now();
-  const double host_s = std::chrono::duration<double>(now - start_).count();
+  const std::string& device = lines_[line].port->device();
   const protocol::FrameHeader& h = d.header;
   // The unit's 32-bit numbers on one 64-bit line per power-on (a session).
   Numbering& num = numbering_[h.unit_id];
@@ -93,11 +116,9 @@ void SerialSource::on_frame(const DecodedFrame& d, const std::string& device, co
 
 void SerialSource::run(const FrameSink& frame, const RefusalSink& refused, const std::function<bool()>& stop,
                        const std::function<void()>& tick) {
-  for (auto& l : lines_) {
-    const std::string dev = l.port->device();
-    l.decoder = std::make_unique<StreamDecoder>(
-        [this, dev, &frame, &refused](const DecodedFrame& d) { on_frame(d, dev, frame, refused); });
-  }
+  for (size_t i = 0; i < lines_.size(); ++i)
+    lines_[i].decoder = std::make_unique<StreamDecoder>(
+        [this, i, &frame, &refused](const DecodedFrame& d) { on_frame(d, i, frame, refused); });
   std::vector<pollfd> fds(lines_.size());
   uint8_t buf[4096];
   auto next_tick = std::chrono::steady_clock::now();
@@ -113,7 +134,8 @@ void SerialSource::run(const FrameSink& frame, const RefusalSink& refused, const
       if (!lines_[i].open || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       for (;;) {
         const long n = lines_[i].port->read_some(buf, sizeof buf);
-        if (n < 0) {
+        // Gone, or hung up with nothing more to read: the line has ended.
+        if (n < 0 || (n == 0 && (fds[i].revents & (POLLHUP | POLLERR)))) {
           lines_[i].open = false;
           break;
         }

@@ -64,7 +64,8 @@ class SerialSource {
     std::unique_ptr<StreamDecoder> decoder;
     bool open = true;
   };
-  void on_frame(const DecodedFrame& d, const std::string& device, const FrameSink& frame, const RefusalSink& refused);
+  void on_frame(const DecodedFrame& d, size_t line, const FrameSink& frame, const RefusalSink& refused);
+  void handle(const DecodedFrame& d, size_t line, double host_s, const FrameSink& frame, const RefusalSink& refused);
 
   const Rig& rig_;
   SensorModel model_;
@@ -77,6 +78,16 @@ class SerialSource {
     bool seen = false;
   };
   std::map<long, Numbering> numbering_;  // by hardware id: 32-bit numbers unwrapped
+  // The time base is the first line's unit: the other lines' first frames
+  // wait for it (at most kReferenceWait_s, then the first unit heard is it).
+  static constexpr double kReferenceWait_s = 2.0;
+  struct Waiting {
+    DecodedFrame frame;
+    size_t line;
+    double host_s;
+  };
+  std::vector<Waiting> waiting_;
+  bool reference_known_ = false;
   std::chrono::steady_clock::time_point start_;
 };
 
