@@ -4,6 +4,11 @@
 #  - for this host, inside the project's build: the core, the register-level
 #    emulator (magdot-device-sim) and the protocol acquisition decodes with.
 cmake_minimum_required(VERSION 3.22)
+# The toolchain file as the command above names it: relative to where cmake
+# runs (CMake itself looks in the build and source trees only).
+if(CMAKE_TOOLCHAIN_FILE AND NOT IS_ABSOLUTE "${CMAKE_TOOLCHAIN_FILE}" AND EXISTS "$ENV{PWD}/${CMAKE_TOOLCHAIN_FILE}")
+  set(CMAKE_TOOLCHAIN_FILE "$ENV{PWD}/${CMAKE_TOOLCHAIN_FILE}" CACHE FILEPATH "The cross toolchain" FORCE)
+endif()
 project(magdot_firmware LANGUAGES C CXX)
 
 # The wire protocol, header-only: firmware encoder and host decoder share it.

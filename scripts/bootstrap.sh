@@ -33,6 +33,7 @@ packages=(
   dpkg-dev file lintian debootstrap           # the .deb packages, checked and installed into a fresh Debian
   openssl                                     # magdot security: the CA, certificates, signed documents
   docker.io docker-compose                    # the image and the compose deployment, tested with a daemon of their own
+  gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi  # the unit's firmware for the nRF52832
 )
 
 missing=()

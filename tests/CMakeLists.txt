@@ -108,3 +108,16 @@ magdot_test(firmware_test
   LIBS magdot_firmware_emulator magdot_acquisition_serial)
 magdot_test(serial_test SOURCES integration/serial_test.cpp LIBS magdot_common LABELS integration DDS)
 add_dependencies(serial_test magdot magdot-device-sim magdot-acquisition magdot-calibration magdot-tracking)
+# The unit's firmware, cross-built for the nRF52832 within its budget; and
+# the budget bites: the same build over a 2 KB budget fails.
+add_test(NAME Firmware.BuildsForTheNrf52832WithinItsBudget
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/firmware.sh ${CMAKE_BINARY_DIR}/firmware-nrf52)
+set_tests_properties(Firmware.BuildsForTheNrf52832WithinItsBudget PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "magdot-unit: flash [0-9]+ of 32768 bytes, RAM [0-9]+ of 8192 bytes"
+  FAIL_REGULAR_EXPRESSION "over its budget|Error")
+add_test(NAME Firmware.TheBuildFailsOverItsBudget
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/firmware.sh ${CMAKE_BINARY_DIR}/firmware-nrf52-small
+          -DMAGDOT_FLASH_BUDGET=2048)
+set_tests_properties(Firmware.TheBuildFailsOverItsBudget PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "flash over its budget" RESOURCE_LOCK firmware-build)
+set_tests_properties(Firmware.BuildsForTheNrf52832WithinItsBudget PROPERTIES RESOURCE_LOCK firmware-build)
