@@ -173,3 +173,56 @@ TEST(SerialUnits, ACorruptLineLosesOnlyTheFramesItHitEachCounted) {
 
 }  // namespace
 }  // namespace magdot::test
+
+namespace magdot::test {
+namespace {
+
+// `magdot record` from two emulated units, one of whose sensors resets by
+// itself (configured anew within the frame: nothing lost) while another
+// unit's sensor stops answering (each frame after refused, by name).
+TEST(SerialUnits, RecordWritesTheSessionAndCountsASensorThatFails) {
+  const CalibratedSession e = elbow_sweep("serial_record", 24, 6, 2);
+  Process units("magdot-device-sim", {"--rig", e.rig, "--scenario", e.scenario, "--unit", "elbow_p", "--unit",
+                                      "elbow_d", "--pty", "--speed", "8", "--fault", "elbow_p/reset:2@5",
+                                      "--fault", "elbow_d/no-answer:3@10"});
+  ASSERT_TRUE(units.wait_for_output("elbow_d (hardware id 2) on /dev/pts/", 60)) << units.output();
+  std::vector<std::string> ptys;
+  const std::string o = units.output();
+  const std::regex pts("/dev/pts/[0-9]+");
+  for (std::sregex_iterator it(o.begin(), o.end(), pts), end; it != end; ++it) ptys.push_back(it->str());
+  ASSERT_EQ(ptys.size(), 2u);
+  const std::string out = e.dir + "/recorded.csv";
+  const RunResult rec = run_magdot({"record", "--rig", e.rig, "--serial", ptys[0], "--serial", ptys[1], "--out", out});
+  const RunResult u = units.finish(true, 60);
+  ASSERT_EQ(rec.exit_code, 0) << rec.err;
+  EXPECT_NE(rec.err.find("magdot record: "), std::string::npos) << rec.err;  // the progress line
+  EXPECT_EQ(unit_field(u, "elbow_p", "reinitialisations"), 1) << u.err;
+
+  // Every row of the simulated session, to the recording's precision, but
+  // the distal unit's frames from 10 s on, refused.
+  std::map<std::pair<std::string, long>, std::vector<std::string>> session;
+  for (const auto& r : csv_rows(e.session)) session[{r[1] + "/" + r[2], std::lround(std::stod(r[0]) * 50)}] = r;
+  long rows = 0, worst_t_us = 0;
+  double worst_b = 0, worst_temp = 0;
+  for (const auto& r : csv_rows(out)) {
+    ++rows;
+    const auto it = session.find({r[1] + "/" + r[2], std::lround(std::stod(r[0]) * 50)});
+    ASSERT_NE(it, session.end()) << r[0] << " " << r[1];
+    worst_t_us = std::max(worst_t_us, std::lround(std::abs(std::stod(r[0]) - std::stod(it->second[0])) * 1e6));
+    for (int k = 3; k < 6; ++k) worst_b = std::max(worst_b, std::abs(std::stod(r[k]) - std::stod(it->second[k])));
+    worst_temp = std::max(worst_temp, std::abs(std::stod(r[6]) - std::stod(it->second[6])));
+  }
+  long distal_after = 0;
+  for (const auto& [key, r] : session)
+    if (r[1] == "elbow_d" && std::stod(r[0]) >= 10.0) ++distal_after;
+  EXPECT_EQ(rows, static_cast<long>(session.size()) - distal_after);
+  EXPECT_LE(worst_b, 0.0011) << "µT";
+  EXPECT_LE(worst_temp, 0.0121) << "°C: the chip's 1/45.2 °C";
+  EXPECT_LE(worst_t_us, 5000) << "µs: the distal unit's clock mapped onto the proximal's";
+  EXPECT_EQ(count_in(rec.err, "record", "refused.sensor fault") * 10, distal_after) << rec.err;
+  EXPECT_NE(rec.err.find("sensor 3 status 0xFF"), std::string::npos) << rec.err;
+  EXPECT_EQ(count_in(rec.err, "record", "unaccounted"), 0) << rec.err;
+}
+
+}  // namespace
+}  // namespace magdot::test

@@ -5,9 +5,10 @@ add_executable(magdot
   health_verb.cpp
   main.cpp
   progress.cpp
+  record_verb.cpp
   recording_verb.cpp
   rig_verb.cpp
   security_verb.cpp
   simulate_verb.cpp
   track_verbs.cpp)
-target_link_libraries(magdot PRIVATE magdot_acquisition magdot_pipeline magdot_calibration magdot_tracking magdot_common magdot_dds magdot_cli CLI11::CLI11)
+target_link_libraries(magdot PRIVATE magdot_acquisition magdot_acquisition_serial magdot_pipeline magdot_calibration magdot_tracking magdot_common magdot_dds magdot_cli CLI11::CLI11)

@@ -14,5 +14,6 @@ void add_track_verbs(CLI::App& app);
 void add_echo_verb(CLI::App& app);
 void add_health_verb(CLI::App& app);
 void add_security_verb(CLI::App& app);
+void add_record_verb(CLI::App& app);
 
 }  // namespace magdot::cli
