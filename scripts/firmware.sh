@@ -16,4 +16,6 @@ build=${1:-$root/build-fw}
 command -v arm-none-eabi-g++ >/dev/null ||
   { echo "firmware.sh: arm-none-eabi-g++ is missing (scripts/bootstrap.sh installs gcc-arm-none-eabi)" >&2; exit 1; }
 cmake -S "$root/firmware" -B "$build" -DCMAKE_TOOLCHAIN_FILE="$root/firmware/cmake/arm-none-eabi.cmake" "$@" > /dev/null
+# Linked each time, so that each run prints the image's use.
+rm -f "$build/nrf52/magdot-unit.elf"
 cmake --build "$build" -j"${MAGDOT_JOBS:-2}"

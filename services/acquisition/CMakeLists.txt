@@ -13,7 +13,7 @@ add_library(magdot_acquisition_serial STATIC
   serial/unit_clocks.cpp
   serial/serial_port.cpp
   serial/serial_source.cpp)
-target_link_libraries(magdot_acquisition_serial PUBLIC magdot_common magdot_dds magdot_firmware_protocol)
+target_link_libraries(magdot_acquisition_serial PUBLIC magdot_common magdot_firmware_protocol)
 
 # The service over DDS (node/), a thin main over it.
 add_library(magdot_acquisition_node STATIC node/acquisition_service.cpp)

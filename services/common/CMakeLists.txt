@@ -14,7 +14,8 @@ add_library(magdot_common STATIC
   recording.cpp
   recording_info.cpp
   results_csv.cpp
-  rig.cpp)
+  rig.cpp
+  sequence_gaps.cpp)
 # The IDL's bounds, read from it so that every check against them has one source.
 foreach(bound MAX_ID_LENGTH MAX_SENSORS)
   file(STRINGS ${PROJECT_SOURCE_DIR}/idl/magdot.idl line REGEX "const unsigned long ${bound} = [0-9]+")

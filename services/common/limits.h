@@ -15,6 +15,8 @@ inline constexpr int kMaxYamlDepth = 64;            // mappings and lists within
 // calibration recording): one day.
 inline constexpr double kMaxDuration_s = 86400.0;
 inline constexpr long kMaxCycles = 1000000;         // repetitions of one motion segment
+// Samples a reader queue holds, and so the most a queue can lose at once.
+inline constexpr size_t kMaxQueuedSamples = 100000;
 inline constexpr size_t kMaxIdLength = build_info::kMaxIdLength;  // every id (SPEC §3), as on the DDS topics
 
 }  // namespace magdot::limits

@@ -26,6 +26,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "common/limits.h"
 #include "common/error.h"
 #include "magdot/client.h"
 
@@ -220,7 +221,7 @@ class Writer {
 // acknowledgements the node's own writers wait for.) Samples the middleware
 // reports lost or rejected are counted too.
 // Samples a Reader queues at most: 100 s of the ten-joint body at 50 Hz.
-inline constexpr size_t kMaxQueued = 100000;
+inline constexpr size_t kMaxQueued = limits::kMaxQueuedSamples;
 // Transit times a Reader keeps for latency_us(): the first 2^18 samples.
 inline constexpr size_t kMaxLatencies = 1u << 18;
 

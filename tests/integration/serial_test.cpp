@@ -23,6 +23,8 @@ std::string domain() { return std::to_string(10 + ::getpid() % 80); }
 struct Comparison {
   size_t matched = 0, rows = 0;
   double worst_deg = 0, rms_deg = 0;
+  double worst_at_s = 0;
+  size_t beyond_0_05 = 0;
 };
 // Live rows against the replay's, each matched to the replay's row of its
 // joint nearest in time (within 5 ms: the serial path's times are the
@@ -42,7 +44,8 @@ Comparison compare_nearest(const std::string& live_csv, const std::string& repla
     if (best > 0.005) continue;
     ++c.matched;
     const double d = std::abs(r.theta_deg - theta);
-    c.worst_deg = std::max(c.worst_deg, d);
+    if (d > c.worst_deg) c.worst_deg = d, c.worst_at_s = r.t_s;
+    c.beyond_0_05 += d > 0.05;
     sum2 += d * d;
   }
   c.rms_deg = c.matched ? std::sqrt(sum2 / c.matched) : 0;
@@ -145,7 +148,8 @@ TEST(SerialUnits, TwoHundredPpmApartTheUnitsStayPairedForTenMinutes) {
   // A frame paired one period off moves the angle by up to 1.5° here (the
   // sweep runs at 24°/s): every row agrees far closer than that.
   EXPECT_LT(c.worst_deg, 0.05) << "worst |live − replay|, degrees";
-  std::printf("10 min, 200 ppm: %zu rows, worst %.4f°, rms %.5f°\n", c.matched, c.worst_deg, c.rms_deg);
+  std::printf("10 min, 200 ppm: %zu rows, worst %.4f° at %.3f s, %zu beyond 0.05°, rms %.5f°\n", c.matched,
+              c.worst_deg, c.worst_at_s, c.beyond_0_05, c.rms_deg);
 }
 
 TEST(SerialUnits, ACorruptLineLosesOnlyTheFramesItHitEachCounted) {

@@ -100,7 +100,7 @@ void SerialSource::handle(const DecodedFrame& d, size_t line, double host_s, con
   if ((h.flags & protocol::kFlagBoot) && h.seq == 0 && num.seen) ++num.boots, num.epoch = 0;
   else if (num.seen && h.seq < num.last && num.last - h.seq > 0x80000000u) ++num.epoch;
   num.last = h.seq, num.seen = true;
-  const dds::Count seq = (num.epoch << 32) | h.seq;
+  const Count seq = (num.epoch << 32) | h.seq;
   const Unit* unit = rig_.find_hardware_id(h.unit_id);
   const std::string stream = unit ? unit->id : "hardware " + std::to_string(h.unit_id);
   if (unit && !gaps_.feed(stream, num.boots, seq, now)) {
@@ -108,8 +108,33 @@ void SerialSource::handle(const DecodedFrame& d, size_t line, double host_s, con
                        " jumps further than the unit could have sent");
     return;
   }
-  const double t_s = unit ? clocks_.align(unit->id, h.t_us, host_s) : 0.0;
-  const Converted c = convert_frame(d, rig_, model_, t_s, device);
+  if (!unit) {  // refused as it is, without a clock to put it on
+    const Converted c = convert_frame(d, rig_, model_, 0.0, device);
+    return refused(c.reason, c.message);
+  }
+  clocks_.observe(unit->id, h.t_us, host_s);
+  if (!settled_) {
+    if (first_held_s_ < 0) first_held_s_ = host_s;
+    held_.push_back(Held{d, line, unit->id});
+    bool all = true;
+    for (const auto& x : held_) all = all && clocks_.settled(x.unit);
+    if (all || host_s - first_held_s_ > kSettle_s) release(frame, refused);
+    return;
+  }
+  deliver(d, line, unit->id, frame, refused);
+}
+
+void SerialSource::release(const FrameSink& frame, const RefusalSink& refused) {
+  settled_ = true;
+  std::vector<Held> held;
+  held.swap(held_);
+  for (const auto& x : held) deliver(x.frame, x.line, x.unit, frame, refused);
+}
+
+void SerialSource::deliver(const DecodedFrame& d, size_t line, const std::string& unit, const FrameSink& frame,
+                           const RefusalSink& refused) {
+  const double t_s = clocks_.to_base(unit, d.header.t_us);
+  const Converted c = convert_frame(d, rig_, model_, t_s, lines_[line].port->device());
   if (c.ok) frame(c.frame);
   else refused(c.reason, c.message);
 }
@@ -128,7 +153,10 @@ void SerialSource::run(const FrameSink& frame, const RefusalSink& refused, const
       fds[i] = pollfd{lines_[i].open ? lines_[i].port->fd() : -1, POLLIN, 0};
       open += lines_[i].open;
     }
-    if (open == 0 || (stop && stop())) break;
+    if (open == 0 || (stop && stop())) {
+      release(frame, refused);  // a session shorter than the settling
+      break;
+    }
     ::poll(fds.data(), fds.size(), 100);
     for (size_t i = 0; i < lines_.size(); ++i) {
       if (!lines_[i].open || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;

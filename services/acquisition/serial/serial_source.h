@@ -19,7 +19,7 @@
 #include "common/recording.h"
 #include "common/rig.h"
 #include "common/sensor_model.h"
-#include "dds/status.h"
+#include "common/sequence_gaps.h"
 
 namespace magdot::acquisition::serial {
 
@@ -38,7 +38,7 @@ Converted convert_frame(const DecodedFrame& d, const Rig& rig, const SensorModel
                         const std::string& device);
 
 struct LinkCounts {
-  dds::Count frames = 0, crc_errors = 0, malformed = 0, resyncs = 0, bytes_skipped = 0;
+  Count frames = 0, crc_errors = 0, malformed = 0, resyncs = 0, bytes_skipped = 0;
 };
 
 class SerialSource {
@@ -55,7 +55,7 @@ class SerialSource {
 
   LinkCounts link() const;
   // Frames the units numbered that never arrived (whatever destroyed them).
-  dds::Count missing() const { return gaps_.missing(); }
+  Count missing() const { return gaps_.missing(); }
   const UnitClocks& clocks() const { return clocks_; }
 
  private:
@@ -71,10 +71,10 @@ class SerialSource {
   SensorModel model_;
   std::vector<Line> lines_;
   UnitClocks clocks_;
-  dds::SequenceGaps gaps_;
+  SequenceGaps gaps_;
   struct Numbering {
     uint32_t last = 0;
-    dds::Count epoch = 0, boots = 0;
+    Count epoch = 0, boots = 0;
     bool seen = false;
   };
   std::map<long, Numbering> numbering_;  // by hardware id: 32-bit numbers unwrapped
@@ -88,6 +88,20 @@ class SerialSource {
   };
   std::vector<Waiting> waiting_;
   bool reference_known_ = false;
+  // At the start, frames are held until every unit's clock line is trusted
+  // (at most kSettle_s), so the first second is mapped as well as the rest.
+  static constexpr double kSettle_s = 5.0;
+  struct Held {
+    DecodedFrame frame;
+    size_t line;
+    std::string unit;
+  };
+  std::vector<Held> held_;
+  bool settled_ = false;
+  double first_held_s_ = -1;
+  void release(const FrameSink& frame, const RefusalSink& refused);
+  void deliver(const DecodedFrame& d, size_t line, const std::string& unit, const FrameSink& frame,
+               const RefusalSink& refused);
   std::chrono::steady_clock::time_point start_;
 };
 

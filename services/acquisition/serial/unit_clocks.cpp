@@ -46,20 +46,28 @@ double UnitClocks::Line::host_at(double x, double b) const {
   return a.y + b * (x - a.x);
 }
 
-double UnitClocks::align(const std::string& unit, uint64_t unit_us, double host_s) {
-  const double x = static_cast<double>(unit_us) * 1e-6;
+void UnitClocks::observe(const std::string& unit, uint64_t unit_us, double host_s) {
   if (reference_.empty()) reference_ = unit;
+  lines_[unit].add(static_cast<double>(unit_us) * 1e-6, host_s);
+}
+
+bool UnitClocks::settled(const std::string& unit) const {
+  const auto it = lines_.find(unit), ref = lines_.find(reference_);
+  return it != lines_.end() && ref != lines_.end() && it->second.trusted() && ref->second.trusted();
+}
+
+double UnitClocks::to_base(const std::string& unit, uint64_t unit_us) {
+  const double x = static_cast<double>(unit_us) * 1e-6;
   Line& f = lines_[unit];
-  f.add(x, host_s);
   double t = x;
-  if (unit != reference_) {
+  if (unit != reference_ && !f.hull.empty()) {
     const Line& ref = lines_[reference_];
     const double b_ref = ref.trusted() ? ref.rate() : 1.0;
     const double own = f.trusted() ? f.rate() : b_ref;
     const double b = std::abs(own / b_ref - 1.0) <= kMaxDrift ? own : b_ref;
     // Host time of this stamp, then the reference unit's time at that host time.
     const double host = f.host_at(x, b);
-    const Point a = ref.anchor(b_ref);
+    const Point a = ref.hull.empty() ? Point{x, host} : ref.anchor(b_ref);
     t = a.x + (host - a.y) / b_ref;
   }
   // The lines move as they learn: a unit's times still never go back.

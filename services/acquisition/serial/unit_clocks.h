@@ -38,9 +38,17 @@ class UnitClocks {
   // that align() sees.
   void set_reference(const std::string& unit) { reference_ = unit; }
   // One frame: the unit's stamp (µs) and the host's receive time (s).
-  // Returns the frame's time on the common base (s); a unit's times never
-  // go back.
-  double align(const std::string& unit, uint64_t unit_us, double host_s);
+  void observe(const std::string& unit, uint64_t unit_us, double host_s);
+  // Whether the unit's line and the reference's are trusted.
+  bool settled(const std::string& unit) const;
+  // A stamp of the unit on the common base (s), with what has been
+  // observed so far; a unit's times never go back.
+  double to_base(const std::string& unit, uint64_t unit_us);
+  // observe() then to_base().
+  double align(const std::string& unit, uint64_t unit_us, double host_s) {
+    observe(unit, unit_us, host_s);
+    return to_base(unit, unit_us);
+  }
   // A unit's clock rate against the reference's, in ppm (0 for the
   // reference, or while either line is not yet trusted).
   double drift_ppm(const std::string& unit) const;
