@@ -282,6 +282,30 @@ std::vector<Case> cases() {
   add("security add", "a topic not of MagDot",
       [](auto d) { return std::vector<std::string>{"security", "add", d, "tracking", "--subscribe", "rt/chatter"}; },
       "^magdot: --subscribe: 'rt/chatter' is not a magdot/ topic$");
+  // record: refused before a byte is read, the old output untouched
+  add("record", "a missing device",
+      [&](auto d) { return std::vector<std::string>{"record", "--rig", f.rig, "--serial", d + "/none", "--out", out(d)}; },
+      "^magdot: DIR/none: --serial: cannot open: No such file or directory$");
+  add("record", "a file, not a serial device",
+      [&](auto d) { return std::vector<std::string>{"record", "--rig", f.rig, "--serial", put(d, "s.csv", "x"), "--out", out(d)}; },
+      "^magdot: DIR/s\\.csv: --serial: not a serial device: Inappropriate ioctl for device$");
+  add("record", "a baud rate termios lacks",
+      [&](auto d) {
+        return std::vector<std::string>{"record", "--rig", f.rig, "--serial", "/dev/null", "--baud", "12345", "--out", out(d)};
+      },
+      "^magdot: /dev/null: --baud: 12345 is not a rate termios sets");
+  add("rig check", "a hardware_id twice",
+      [&](auto d) {
+        std::string s = replaced(f.rig, "  - id: elbow_d", "  - id: elbow_d\n    hardware_id: 1");
+        return std::vector<std::string>{"rig", "check", put(d, "r.yaml", s)};
+      },
+      "^magdot: DIR/r\\.yaml:\\d+: units\\[elbow_d\\]\\.hardware_id: hardware id 1 is also unit 'elbow_p''s$");
+  add("rig check", "hardware_id 0",
+      [&](auto d) {
+        std::string s = replaced(f.rig, "  - id: elbow_d", "  - id: elbow_d\n    hardware_id: 0");
+        return std::vector<std::string>{"rig", "check", put(d, "r.yaml", s)};
+      },
+      "^magdot: DIR/r\\.yaml:\\d+: units\\[elbow_d\\]\\.hardware_id: ");
   // localize and replay: the old output stays
   for (const char* verb : {"localize", "replay"}) {
     add(verb, "missing input",
