@@ -148,14 +148,17 @@ HostRun run_body(const std::string& mode, const Hosts* hosts, const std::string&
                                                  "FASTRTPS_DEFAULT_PROFILES_FILE", "/usr/bin/fast-discovery-server",
                                                  "-i", "0", "-l", kAddress[1], "-p", "11811"});
   HostRun run;
-  auto angles = start(2, "magdot", {"echo", "magdot/joint_angles", "--idle", "3", "--timeout", "120", "--out",
+  // The rows must not depend on timing: on a loaded machine a frame may
+  // take most of a second between hosts, so tracking's reorder window and
+  // the body model's wait for slow joints are wide (the recorders outwait them).
+  auto angles = start(2, "magdot", {"echo", "magdot/joint_angles", "--idle", "6", "--timeout", "120", "--out",
                                     dir + "/angles.csv"}, "recorder");
-  auto skeleton = start(2, "magdot", {"echo", "magdot/skeleton", "--idle", "3", "--timeout", "120", "--out",
+  auto skeleton = start(2, "magdot", {"echo", "magdot/skeleton", "--idle", "6", "--timeout", "120", "--out",
                                       dir + "/skeleton.csv"}, "recorder");
-  auto body_model = start(2, "magdot-body-model", {"--rig", e.rig, "--wait-subscribers", "1", "--wait-timeout", "60"},
-                          "body_model");
-  auto tracking = start(1, "magdot-tracking", {"--rig", e.rig, "--wait-subscribers", "2", "--wait-timeout", "60"},
-                        "tracking");
+  auto body_model = start(2, "magdot-body-model", {"--rig", e.rig, "--max-wait", "2", "--wait-subscribers", "1",
+                                                   "--wait-timeout", "60"}, "body_model");
+  auto tracking = start(1, "magdot-tracking", {"--rig", e.rig, "--reorder-window", "2", "--wait-subscribers", "2",
+                                               "--wait-timeout", "60"}, "tracking");
   auto calibration = start(1, "magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--wait-subscribers", "1",
                                                      "--wait-timeout", "60"}, "calibration");
   auto acquisition = start(0, "magdot-acquisition", {"--rig", e.rig, "--input", e.session, "--speed", "1",
