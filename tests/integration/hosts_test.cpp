@@ -149,22 +149,25 @@ HostRun run_body(const std::string& mode, const Hosts* hosts, const std::string&
                                                  "-i", "0", "-l", kAddress[1], "-p", "11811"});
   HostRun run;
   // The rows must not depend on timing: on a loaded machine a frame may
-  // take most of a second between hosts, so tracking's reorder window and
-  // the body model's wait for slow joints are wide (the recorders outwait them).
-  auto angles = start(2, "magdot", {"echo", "magdot/joint_angles", "--idle", "6", "--timeout", "120", "--out",
+  // take seconds between hosts (3.5 s at p99 under the sanitizers, secured,
+  // beside other work), so tracking's reorder window and the body model's
+  // wait for slow joints are wide (the recorders outwait them), and the
+  // sanitized build plays the session at half speed.
+  auto angles = start(2, "magdot", {"echo", "magdot/joint_angles", "--idle", "10", "--timeout", "180", "--out",
                                     dir + "/angles.csv"}, "recorder");
-  auto skeleton = start(2, "magdot", {"echo", "magdot/skeleton", "--idle", "6", "--timeout", "120", "--out",
+  auto skeleton = start(2, "magdot", {"echo", "magdot/skeleton", "--idle", "10", "--timeout", "180", "--out",
                                       dir + "/skeleton.csv"}, "recorder");
-  auto body_model = start(2, "magdot-body-model", {"--rig", e.rig, "--max-wait", "2", "--wait-subscribers", "1",
+  auto body_model = start(2, "magdot-body-model", {"--rig", e.rig, "--max-wait", "5", "--wait-subscribers", "1",
                                                    "--wait-timeout", "60"}, "body_model");
-  auto tracking = start(1, "magdot-tracking", {"--rig", e.rig, "--reorder-window", "2", "--wait-subscribers", "2",
+  auto tracking = start(1, "magdot-tracking", {"--rig", e.rig, "--reorder-window", "5", "--wait-subscribers", "2",
                                                "--wait-timeout", "60"}, "tracking");
   auto calibration = start(1, "magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--wait-subscribers", "1",
                                                      "--wait-timeout", "60"}, "calibration");
-  auto acquisition = start(0, "magdot-acquisition", {"--rig", e.rig, "--input", e.session, "--speed", "1",
+  const std::string speed = kSanitizedBuild ? "0.5" : "1";
+  auto acquisition = start(0, "magdot-acquisition", {"--rig", e.rig, "--input", e.session, "--speed", speed,
                                                      "--wait-subscribers", "1", "--wait-timeout", "60"}, "acquisition");
-  const RunResult acq = acquisition->finish(false, 120);
-  const RunResult ang = angles->finish(false, 150), skel = skeleton->finish(false, 150);
+  const RunResult acq = acquisition->finish(false, 180);
+  const RunResult ang = angles->finish(false, 240), skel = skeleton->finish(false, 240);
   const RunResult bm = body_model->finish(true, 10), trk = tracking->finish(true, 10),
                   cal = calibration->finish(true, 10);
   // The server itself, not `fastdds discovery`'s wrapper, which would leave
