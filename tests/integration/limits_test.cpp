@@ -69,8 +69,14 @@ std::string sparse(const std::string& dir, const std::string& name, long bytes) 
 
 std::string long_line(const std::string& dir, const std::string& name, const std::string& header) {
   const std::string p = dir + "/" + name;
-  std::ofstream f(p);
-  f << header << "\n" << std::string(100L << 20, '1') << "\n";
+  {
+    std::ofstream f(p);
+    f << header << "\n" << std::string(100L << 20, '1') << "\n";
+    if (!f.flush()) throw std::runtime_error("cannot write " + p);
+  }
+  // The case is only what it says if the file is.
+  if (fs::file_size(p) < (100UL << 20))
+    throw std::runtime_error(p + " holds " + std::to_string(fs::file_size(p)) + " bytes, not the 100 MB line");
   return p;
 }
 
@@ -172,7 +178,7 @@ std::vector<Case> cases() {
       },
       "^magdot: DIR/s\\.csv:22: t_s: time goes backwards");
   add("recording info", "a 100 MB line",
-      [&](auto d) { return std::vector<std::string>{"recording", "info", long_line(d, "s.csv", raw_header)}; },
+      [raw_header](auto d) { return std::vector<std::string>{"recording", "info", long_line(d, "s.csv", raw_header)}; },
       "^magdot: DIR/s\\.csv:2: line longer than 1 MB$");
   add("recording info", "a 2 GB sparse file",
       [](auto d) { return std::vector<std::string>{"recording", "info", sparse(d, "s.csv", 2L << 30)}; },
