@@ -7,7 +7,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model
+install(TARGETS magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model magdot-ros2-bridge
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/rigs ${PROJECT_SOURCE_DIR}/config/scenarios
         DESTINATION ${CMAKE_INSTALL_DATADIR}/magdot COMPONENT runtime)

@@ -12,6 +12,10 @@
 #   MAGDOT_DOMAIN                 DDS domain (default: one picked from the process id)
 #   MAGDOT_EXTRA_READERS          readers of the angles and the skeleton started by the
 #                                 caller, for the services to wait for too (default 0)
+#   MAGDOT_ROS2                   1: also run magdot-ros2-bridge, the body on ROS 2's
+#                                 topics (docs/ros2.md; default 0)
+#   MAGDOT_ROS2_READERS           ROS 2 readers of rt/joint_states and rt/tf for the
+#                                 bridge to wait for (default 0)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build}
@@ -49,7 +53,15 @@ start echo_angles "$out/echo_angles.log" "$magdot" echo magdot/joint_angles --id
 start echo_skeleton "$out/echo_skeleton.log" "$magdot" echo magdot/skeleton --idle 3 --timeout 600 --out "$out/skeleton.csv"
 recorders=("${pids[@]}")
 extra=${MAGDOT_EXTRA_READERS:-0}
-start body_model "$out/body_model.log" "$bin/magdot-body-model" --rig "$rig" --wait-subscribers $((1 + extra))
+services=(acquisition calibration tracking body_model)
+skeleton_readers=$((1 + extra))
+if [ "${MAGDOT_ROS2:-0}" = 1 ]; then
+  start ros2_bridge "$out/ros2_bridge.log" "$bin/magdot-ros2-bridge" --rig "$rig" \
+    --wait-subscribers "${MAGDOT_ROS2_READERS:-0}"
+  services+=(ros2_bridge)
+  skeleton_readers=$((skeleton_readers + 1))
+fi
+start body_model "$out/body_model.log" "$bin/magdot-body-model" --rig "$rig" --wait-subscribers $skeleton_readers
 start tracking "$out/tracking.log" "$bin/magdot-tracking" --rig "$rig" --reorder-window "$window" \
   --wait-subscribers $((2 + extra))
 start calibration "$out/calibration.log" "$bin/magdot-calibration" --rig "$rig" --cal "$out/cal.yaml" --wait-subscribers 1
@@ -77,7 +89,7 @@ for i in "${!pids[@]}"; do
   printf 'stopped: %s exit %d within %.2f s\n' "$name" "$rc" "$(awk -v a="$(now)" -v b="$t0" 'BEGIN { print a - b }')"
   [ "$rc" = 0 ] || failed=1
 done
-for s in acquisition calibration tracking body_model; do grep "^$s: received=" "$out/$s.log" | tail -n 1; done
+for s in "${services[@]}"; do grep "^$s: received=" "$out/$s.log" | tail -n 1; done
 grep -h "samples from" "$out/echo_angles.log" "$out/echo_skeleton.log"
 
 echo "== accounting (every sample in one bucket at every stage, docs/services.md)"
@@ -98,7 +110,7 @@ sent() {
 }
 unaccounted=0
 printf '%-12s %9s %9s %9s %9s %9s %9s %12s\n' stage received published consumed refused dropped lost unaccounted
-for s in acquisition calibration tracking body_model; do
+for s in "${services[@]}"; do
   u=$(count $s unaccounted)
   unaccounted=$(( unaccounted + ${u#-} ))
   printf '%-12s %9s %9s %9s %9s %9s %9s %12s\n' $s "$(count $s received)" "$(count $s published)" \
@@ -106,14 +118,16 @@ for s in acquisition calibration tracking body_model; do
 done
 # Between the stages: what one published and its readers acknowledged
 # arrived at the next, or is counted missing there.
-for hop in acquisition:calibration calibration:tracking tracking:body_model; do
+hops=(acquisition:calibration calibration:tracking tracking:body_model)
+[ "${MAGDOT_ROS2:-0}" = 1 ] && hops+=(body_model:ros2_bridge)
+for hop in "${hops[@]}"; do
   from=${hop%%:*} to=${hop##*:}
   d=$(( $(sent "$from") - $(arrived "$to") ))
   unaccounted=$(( unaccounted + ${d#-} ))
   printf '%-12s %s -> %s: %s sent, %s arrived or counted missing\n' hop "$from" "$to" "$(sent "$from")" "$(arrived "$to")"
 done
 lost=0 dropped=0 refused=0
-for s in acquisition calibration tracking body_model; do
+for s in "${services[@]}"; do
   lost=$(( lost + $(count $s lost) )) dropped=$(( dropped + $(count $s dropped) )) refused=$(( refused + $(count $s refused) ))
 done
 echo "accounting: $(count acquisition published) frames published, $(count tracking published) angles," \

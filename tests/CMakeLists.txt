@@ -74,6 +74,7 @@ set_tests_properties(KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers PRO
   ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp body_model/cadence_test.cpp LIBS magdot_body_model)
+magdot_test(ros2_test SOURCES ros2/robot_model_test.cpp LIBS magdot_ros2)
 magdot_test(deploy_test SOURCES integration/deploy_test.cpp LIBS magdot_common LABELS integration)
 magdot_test(security_test SOURCES integration/security_test.cpp LIBS magdot_common LABELS integration DDS)
 add_dependencies(security_test magdot magdot-acquisition magdot-calibration magdot-tracking cyclone_peer)
@@ -95,11 +96,19 @@ idlc_generate(TARGET magdot_cyclone_lax_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/
               WARNINGS no-implicit-extensibility)
 add_executable(cyclone_oversize interop/cyclone_oversize.c)
 target_link_libraries(cyclone_oversize PRIVATE magdot_cyclone_lax_types CycloneDDS::ddsc)
-set_target_properties(cyclone_peer cyclone_oversize PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+# A ROS 2 subscriber on the wire: ROS 2's message definitions through idlc.
+idlc_generate(TARGET ros2_cyclone_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/interop/ros2_msgs.idl)
+add_executable(cyclone_ros2_peer interop/cyclone_ros2_peer.c)
+target_link_libraries(cyclone_ros2_peer PRIVATE ros2_cyclone_types CycloneDDS::ddsc)
+set_target_properties(cyclone_peer cyclone_oversize cyclone_ros2_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 magdot_test(interop_test SOURCES integration/interop_test.cpp LIBS magdot_common LABELS integration DDS)
 target_compile_definitions(interop_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_peer"
                                                 MAGDOT_CYCLONE_OVERSIZE="${CMAKE_BINARY_DIR}/tests/cyclone_oversize")
 add_dependencies(interop_test cyclone_peer cyclone_oversize magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
+magdot_test(ros2_interop_test SOURCES integration/ros2_interop_test.cpp LIBS magdot_ros2 LABELS integration DDS)
+target_compile_definitions(ros2_interop_test PRIVATE MAGDOT_CYCLONE_ROS2_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_ros2_peer")
+add_dependencies(ros2_interop_test cyclone_ros2_peer magdot magdot-acquisition magdot-calibration magdot-tracking
+                 magdot-body-model magdot-ros2-bridge)
 
 # The parsers' fuzz targets (tests/fuzz/).
 add_subdirectory(fuzz)

@@ -28,6 +28,14 @@ Eigen::Matrix3d rot_vec(const Eigen::Vector3d& w) {
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
+Eigen::Vector3d rpy_deg(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  // At pitch ±90° only roll − yaw (or roll + yaw) is defined: yaw is 0.
+  if (std::abs(R(2, 0)) > 1.0 - 1e-12)
+    return {rad2deg(std::atan2(-R(1, 2), R(1, 1))), rad2deg(pitch), 0.0};
+  return {rad2deg(std::atan2(R(2, 1), R(2, 2))), rad2deg(pitch), rad2deg(std::atan2(R(1, 0), R(0, 0)))};
+}
+
 double hinge_angle_deg(const Eigen::Matrix3d& R12) {
   // Rotation of S2 about z of S1: the angle of S2's x axis in S1's x-y plane.
   return wrap_deg(rad2deg(std::atan2(R12(1, 0), R12(0, 0))) - 180.0);

@@ -14,6 +14,9 @@ double wrap_deg(double d);
 Eigen::Matrix3d rot_x(double deg);
 Eigen::Matrix3d rot_y(double deg);
 Eigen::Matrix3d rot_z(double deg);
+// Roll, pitch and yaw (degrees) of R = Rz(yaw) Ry(pitch) Rx(roll), the
+// rig's `*_rpy_deg` and URDF's convention; pitch in [−90°, 90°].
+Eigen::Vector3d rpy_deg(const Eigen::Matrix3d& R);
 // Rotation by |w| radians about w (the exponential map of so(3)).
 Eigen::Matrix3d rot_vec(const Eigen::Vector3d& w);
 

@@ -129,9 +129,12 @@ template <typename PubSub>
 class Writer {
  public:
   using Sample = typename PubSub::type;
-  Writer(Node& node, const std::string& topic, Durability d = Durability::kStream) : node_(node) {
+  Writer(Node& node, const std::string& topic, Durability d = Durability::kStream)
+      : Writer(node, topic, Node::writer_qos(d)) {}
+  // With QoS of its own: a topic of another system's conventions (ROS 2).
+  Writer(Node& node, const std::string& topic, const fdds::DataWriterQos& qos) : node_(node) {
     fdds::Topic* t = node.topic(topic, fdds::TypeSupport(new PubSub()));
-    writer_ = node.publisher()->create_datawriter(t, Node::writer_qos(d));
+    writer_ = node.publisher()->create_datawriter(t, qos);
     if (!writer_) fail(topic, 0, "", "cannot create a writer" + security_hint("publish"));
   }
   ~Writer() {

@@ -1,0 +1,179 @@
+// The body on ROS 2's topics: the live body demo with magdot-ros2-bridge,
+// read by a ROS 2 subscriber on the wire (tests/interop/cyclone_ros2_peer.c:
+// Cyclone DDS, types from ROS 2's message definitions through idlc). Its
+// joint states and transforms must give the skeleton the project's own
+// recorder wrote, and its URDF must pass urdfdom's check_urdf.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <functional>
+
+#include "common/kinematics.h"
+#include "common/results_csv.h"
+#include "common/rig.h"
+#include "ros2/robot_model.h"
+#include "support/test_support.h"
+
+namespace magdot::test {
+namespace {
+
+using Stamped = std::map<std::string, std::map<std::string, Pose>>;  // t_s text -> segment -> pose
+
+std::string t_key(double t_s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6f", t_s);
+  return b;
+}
+
+Pose pose_of(const std::vector<std::string>& r, size_t at, double to_mm, bool wxyz) {
+  const Eigen::Vector3d t(std::stod(r[at]), std::stod(r[at + 1]), std::stod(r[at + 2]));
+  const double a = std::stod(r[at + 3]), b = std::stod(r[at + 4]), c = std::stod(r[at + 5]), d = std::stod(r[at + 6]);
+  const Eigen::Quaterniond q = wxyz ? Eigen::Quaterniond(a, b, c, d) : Eigen::Quaterniond(d, a, b, c);
+  return {q.normalized().toRotationMatrix(), t * to_mm};
+}
+
+// The recorder's skeleton.csv: t_s,body,segment,x_mm,y_mm,z_mm,qw,qx,qy,qz.
+Stamped skeleton_poses(const std::string& path) {
+  Stamped s;
+  for (const auto& r : csv_rows(path)) s[r[0]][r[2]] = pose_of(r, 3, 1.0, true);
+  return s;
+}
+
+double rotation_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return rad2deg(Eigen::AngleAxisd(a.transpose() * b).angle());
+}
+
+// Worst position (mm) and rotation (°) difference of `got` from `want`, over
+// the segments of `want`.
+std::pair<double, double> worst(const std::map<std::string, Pose>& got, const std::map<std::string, Pose>& want) {
+  double mm = 0, deg = 0;
+  for (const auto& [seg, p] : want) {
+    auto it = got.find(seg);
+    if (it == got.end()) return {INFINITY, INFINITY};
+    mm = std::max(mm, (it->second.t - p.t).norm());
+    deg = std::max(deg, rotation_deg(it->second.R, p.R));
+  }
+  return {mm, deg};
+}
+
+TEST(Ros2, TheLiveBodyOnRos2TopicsGivesTheRecordedSkeleton) {
+  const std::string out = scratch_dir("ros2_body"), peer_dir = out + "/ros2";
+  std::filesystem::create_directories(peer_dir);
+  ::setenv("CYCLONEDDS_URI", kCycloneLoopback, 1);
+  ASSERT_NE(std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"), nullptr) << "run by ctest, with the loopback profile";
+  const std::string d = std::to_string(60 + ::getpid() % 30);
+  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
+  ::setenv("MAGDOT_OUT", out.c_str(), 1);
+  ::setenv("MAGDOT_ROS2", "1", 1);
+  ::setenv("MAGDOT_ROS2_READERS", "1", 1);
+  Process peer(MAGDOT_CYCLONE_ROS2_PEER, {peer_dir, "5", "300"});
+  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
+  ::unsetenv("MAGDOT_ROS2");
+  ::unsetenv("MAGDOT_ROS2_READERS");
+  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
+  const RunResult p = peer.finish(false, 60);
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  std::cerr << p.err;
+
+  const std::string dir = out + "/live_body_demo";
+  const Stamped want = skeleton_poses(dir + "/skeleton.csv");
+  ASSERT_GT(want.size(), 900u);
+  const Rig rig = load_rig(source_path("config/rigs/body.yaml"));
+  const ros2::RobotModel model = ros2::robot_model(rig, build_body(rig, default_geometry(rig)), "body");
+
+  // tf: the fixed joints once, latched; the revolute ones per skeleton.
+  // Composed from the root they give every segment its recorded pose.
+  std::map<std::string, std::pair<std::string, Pose>> fixed;
+  for (const auto& r : csv_rows(peer_dir + "/tf_static.csv")) fixed[r[2]] = {r[1], pose_of(r, 3, 1e3, false)};
+  size_t n_fixed = 0;
+  for (const auto& j : model.joints) n_fixed += !j.revolute;
+  ASSERT_EQ(fixed.size(), n_fixed);
+  std::map<std::string, std::map<std::string, std::pair<std::string, Pose>>> moving;  // t -> child -> (parent, pose)
+  for (const auto& r : csv_rows(peer_dir + "/tf.csv"))
+    moving[t_key(std::stod(r[0]) * 1e-9)][r[2]] = {r[1], pose_of(r, 3, 1e3, false)};
+  EXPECT_EQ(moving.size(), want.size()) << "one tf message per skeleton";
+  double tf_mm = 0, tf_deg = 0;
+  for (const auto& [t, joints] : moving) {
+    ASSERT_TRUE(want.count(t)) << "a tf at " << t << " s, of no skeleton";
+    std::map<std::string, Pose> world{{model.links.front(), Pose{}}};
+    std::function<Pose(const std::string&)> place = [&](const std::string& link) -> Pose {
+      auto w = world.find(link);
+      if (w != world.end()) return w->second;
+      auto m = joints.find(link);
+      const auto& [parent, p] = m != joints.end() ? m->second : fixed.at(link);
+      return world[link] = place(parent) * p;
+    };
+    for (const auto& l : model.links) place(l);
+    const auto [mm, deg] = worst(world, want.at(t));
+    tf_mm = std::max(tf_mm, mm), tf_deg = std::max(tf_deg, deg);
+  }
+  // The recorder writes 0.001 mm and 1e-6 of a quaternion.
+  EXPECT_LT(tf_mm, 2e-3);
+  EXPECT_LT(tf_deg, 3e-4);
+
+  // joint_states: radians per joint and axis; through the robot model they
+  // give the recorded skeleton, and they are the live angles of that frame.
+  std::map<std::string, std::map<std::string, double>> states;  // t -> name -> rad
+  for (const auto& r : csv_rows(peer_dir + "/joint_states.csv")) states[t_key(std::stod(r[0]) * 1e-9)][r[1]] = std::stod(r[2]);
+  EXPECT_EQ(states.size(), want.size()) << "one joint state per skeleton";
+  // Per joint, its live angles by time.
+  std::map<std::string, std::map<double, AngleRow>> live;
+  for (const auto& a : read_angles(dir + "/live_angles.csv")) live[a.joint][a.t_s] = a;
+  // A skeleton holds each joint's reading nearest its time, which is that
+  // frame's unless the joint's came later than the body model's wait: the
+  // joint state's angles must be those of one of the joint's live rows at
+  // or up to 0.5 s before its stamp, as the recorder wrote them (1e-4°).
+  auto from_live = [&](const std::string& joint, double t_s, const Angles& a, bool dof2) {
+    const auto& rows = live[joint];
+    for (auto it = rows.upper_bound(t_s + 1e-7); it != rows.begin();) {
+      --it;
+      if (it->first < t_s - 0.5) break;
+      if (std::abs(it->second.theta_deg - a.theta_deg) < 2e-4 &&
+          (!dof2 || std::abs(*it->second.phi_deg - a.phi_deg) < 2e-4))
+        return std::abs(it->first - t_s) < 1e-7 ? 1 : 2;
+    }
+    return 0;
+  };
+  double js_mm = 0, js_deg = 0;
+  size_t same_frame = 0, earlier = 0, entries = 0;
+  for (const auto& [t, names] : states) {
+    ASSERT_TRUE(want.count(t)) << t;
+    std::map<std::string, Angles> angles;
+    for (const auto& j : rig.joints) {
+      auto th = names.find(ros2::angle_name(j.id, false));
+      if (th == names.end()) continue;
+      Angles a{rad2deg(th->second), 0.0};
+      if (j.dof == 2) {
+        ASSERT_TRUE(names.count(ros2::angle_name(j.id, true))) << j.id;
+        a.phi_deg = rad2deg(names.at(ros2::angle_name(j.id, true)));
+      }
+      angles[j.id] = a;
+      ++entries;
+      const int found = from_live(j.id, std::stod(t), a, j.dof == 2);
+      ASSERT_NE(found, 0) << j.id << " at " << t << " s: angles of no live row";
+      (found == 1 ? same_frame : earlier) += 1;
+    }
+    ASSERT_EQ(angles.size(), rig.joints.size()) << "a joint state without every joint at " << t;
+    const auto [mm, deg] = worst(model.link_poses(angles), want.at(t));
+    js_mm = std::max(js_mm, mm), js_deg = std::max(js_deg, deg);
+  }
+  EXPECT_LT(js_mm, 2e-3);
+  EXPECT_LT(js_deg, 3e-4);
+  std::printf("ros2: %zu joint states, %zu tf; tf worst %.2g mm %.2g deg, joint states worst %.2g mm %.2g deg; "
+              "of %zu angles %zu of the skeleton's frame, %zu of an earlier one\n",
+              states.size(), moving.size(), tf_mm, tf_deg, js_mm, js_deg, entries, same_frame, earlier);
+
+  // The URDF on rt/robot_description passes urdfdom's own parser.
+  const RunResult check = sh("check_urdf " + peer_dir + "/robot_description.urdf");
+  ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_NE(check.out.find("robot name is: body"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("root Link: pelvis has 3 child(ren)"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("Successfully Parsed XML"), std::string::npos) << check.out;
+}
+
+}  // namespace
+}  // namespace magdot::test
