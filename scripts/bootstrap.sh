@@ -41,6 +41,10 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Node for the tests' independent readers (tests/js: three.js, Foxglove's
+# MCAP and CDR readers): Debian's nodejs and npm when the machine has no
+# node of its own.
+command -v node >/dev/null && command -v npm >/dev/null || missing+=(nodejs npm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "==> installing Debian packages: ${missing[*]}"
   sudo=""
@@ -50,6 +54,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   fi
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The tests' npm packages, at the versions of tests/js/package-lock.json.
+if ! cmp -s "$root/tests/js/package-lock.json" "$root/tests/js/node_modules/.magdot-lock"; then
+  echo "==> installing the tests' npm packages (tests/js)"
+  (cd "$root/tests/js" && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json node_modules/.magdot-lock)
 fi
 
 [ "$mode" = deps ] && exit 0

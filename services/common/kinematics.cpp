@@ -139,4 +139,26 @@ std::map<std::string, Pose> Body::unit_poses(const Rig& rig, const Pose& root,
   return units;
 }
 
+std::map<std::string, Angles> Body::joint_angles(const std::map<std::string, Pose>& segment_poses) const {
+  auto pose_of = [&](const std::string& id) -> const Pose& {
+    auto it = segment_poses.find(id);
+    if (it == segment_poses.end()) fail("", 0, "segment", "no pose of segment '" + id + "'");
+    return it->second;
+  };
+  std::map<std::string, Angles> out;
+  for (const BodySegment& s : segments) {
+    if (s.joint.empty()) continue;
+    const Pose s1 = pose_of(segments[static_cast<size_t>(s.parent)].id) * s.proximal_in_parent;
+    const Pose bone = pose_of(s.id) * s.child_in_distal.inverse();
+    const Eigen::Matrix3d R12 = s1.R.transpose() * bone.R;
+    const JointGeometry& g = geometry.at(s.joint);
+    if (g.dof == 1) {
+      out[s.joint] = {hinge_angle_deg(R12), 0.0};
+    } else {
+      out[s.joint] = ball_angles_deg(R12 * g.limb_axis);
+    }
+  }
+  return out;
+}
+
 }  // namespace magdot

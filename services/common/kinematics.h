@@ -51,6 +51,10 @@ struct Body {
                                          const std::map<std::string, Angles>& states,
                                          const std::map<std::string, Pose>& skin_offsets,
                                          std::map<std::string, Pose>* segment_poses = nullptr) const;
+  // The inverse: every joint's angles (SPEC §2) from the segments' poses
+  // in one frame (those unit_poses gives, without skin). Throws Error
+  // naming the segment when one is missing.
+  std::map<std::string, Angles> joint_angles(const std::map<std::string, Pose>& segment_poses) const;
 };
 
 Body build_body(const Rig& rig, const std::map<std::string, JointGeometry>& geometry);

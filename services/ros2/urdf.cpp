@@ -1,6 +1,7 @@
 #include "ros2/urdf.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -12,7 +13,7 @@ constexpr double kLeafRadius_m = 0.03;
 
 std::string num(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.9g", v == 0.0 ? 0.0 : v);  // no "-0"
+  std::snprintf(b, sizeof b, "%.9g", std::abs(v) < 1e-12 ? 0.0 : v);  // no "-0"
   return b;
 }
 

@@ -167,7 +167,12 @@ TEST(Ros2, TheLiveBodyOnRos2TopicsGivesTheRecordedSkeleton) {
               "of %zu angles %zu of the skeleton's frame, %zu of an earlier one\n",
               states.size(), moving.size(), tf_mm, tf_deg, js_mm, js_deg, entries, same_frame, earlier);
 
-  // The URDF on rt/robot_description passes urdfdom's own parser.
+  // The URDF on rt/robot_description is `magdot export --format urdf`'s,
+  // and passes urdfdom's own parser.
+  const RunResult urdf = run_magdot({"export", "--format", "urdf", "--rig", source_path("config/rigs/body.yaml"),
+                                     "--out", out + "/body.urdf"});
+  ASSERT_EQ(urdf.exit_code, 0) << urdf.err;
+  EXPECT_EQ(read_file(peer_dir + "/robot_description.urdf"), read_file(out + "/body.urdf"));
   const RunResult check = sh("check_urdf " + peer_dir + "/robot_description.urdf");
   ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_NE(check.out.find("robot name is: body"), std::string::npos) << check.out;

@@ -15,5 +15,6 @@ void add_echo_verb(CLI::App& app);
 void add_health_verb(CLI::App& app);
 void add_security_verb(CLI::App& app);
 void add_record_verb(CLI::App& app);
+void add_export_verb(CLI::App& app);
 
 }  // namespace magdot::cli
