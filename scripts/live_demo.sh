@@ -16,6 +16,9 @@
 #                                 topics (docs/ros2.md; default 0)
 #   MAGDOT_ROS2_READERS           ROS 2 readers of rt/joint_states and rt/tf for the
 #                                 bridge to wait for (default 0)
+#   MAGDOT_MCAP                   1: also record magdot/raw, magdot/joint_angles and
+#                                 magdot/skeleton (with /joint_states and /tf) into
+#                                 live.mcap (docs/formats.md; default 0)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build}
@@ -51,8 +54,13 @@ start() {  # start NAME LOG COMMAND...: in the background, remembered for the st
 # The recorders stop 3 s after the last sample, or after 10 minutes in all.
 start echo_angles "$out/echo_angles.log" "$magdot" echo magdot/joint_angles --idle 3 --timeout 600 --out "$out/live_angles.csv"
 start echo_skeleton "$out/echo_skeleton.log" "$magdot" echo magdot/skeleton --idle 3 --timeout 600 --out "$out/skeleton.csv"
+raw_readers=1 extra=${MAGDOT_EXTRA_READERS:-0}
+if [ "${MAGDOT_MCAP:-0}" = 1 ]; then
+  start echo_mcap "$out/echo_mcap.log" "$magdot" echo --format mcap --rig "$rig" --idle 3 --timeout 600 \
+    --out "$out/live.mcap" magdot/raw magdot/joint_angles magdot/skeleton
+  raw_readers=2 extra=$((extra + 1))
+fi
 recorders=("${pids[@]}")
-extra=${MAGDOT_EXTRA_READERS:-0}
 services=(acquisition calibration tracking body_model)
 skeleton_readers=$((1 + extra))
 if [ "${MAGDOT_ROS2:-0}" = 1 ]; then
@@ -66,7 +74,7 @@ start tracking "$out/tracking.log" "$bin/magdot-tracking" --rig "$rig" --reorder
   --wait-subscribers $((2 + extra))
 start calibration "$out/calibration.log" "$bin/magdot-calibration" --rig "$rig" --cal "$out/cal.yaml" --wait-subscribers 1
 failed=0
-"$bin/magdot-acquisition" --rig "$rig" --input "$out/session.csv" --speed "$speed" --wait-subscribers 1 \
+"$bin/magdot-acquisition" --rig "$rig" --input "$out/session.csv" --speed "$speed" --wait-subscribers $raw_readers \
   2>"$out/acquisition.log" || { echo "acquisition: exit $?"; failed=1; }
 for p in "${recorders[@]}"; do wait "$p" || { echo "a recorder: exit $?"; failed=1; }; done
 

@@ -1,6 +1,7 @@
 #include "common/recording.h"
 
 #include <algorithm>
+#include <filesystem>
 
 #include "common/error.h"
 
@@ -18,7 +19,12 @@ RawRecordingReader::RawRecordingReader(const std::string& path, const Rig* rig)
   c_by_ = csv_.require("by_uT");
   c_bz_ = csv_.require("bz_uT");
   c_temp_ = csv_.require("temp_C");
+  std::error_code ec;
+  const auto n = std::filesystem::file_size(path, ec);
+  if (!ec && n > 0) size_ = static_cast<double>(n);
 }
+
+double RawRecordingReader::progress() const { return std::min(1.0, static_cast<double>(bytes_read()) / size_); }
 
 void RawRecordingReader::flush_before(double t, bool all) {
   // Rows arrive in time order, so a row at t completes every frame before t.

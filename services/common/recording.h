@@ -37,7 +37,19 @@ struct UnitFrame {
 
 extern const std::vector<std::string> kRawColumns;
 
-class RawRecordingReader {
+// Unit frames in time order, from a file: a raw recording (CSV, below) or
+// the magdot/raw channel of an MCAP file (dds/mcap_frames.h).
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  // The next frame; false at the end. Throws Error naming the file and
+  // where in it on bad input.
+  virtual bool next(UnitFrame& frame) = 0;
+  // How much of the file is read, 0 to 1 (for progress lines).
+  virtual double progress() const = 0;
+};
+
+class RawRecordingReader : public FrameSource {
  public:
   // With a rig, units and sensor indices are checked against it; without, a
   // sensor index must lie in [0, kMaxSensorsPerUnit).
@@ -45,7 +57,8 @@ class RawRecordingReader {
 
   // The next complete unit frame in time order; false at the end. A bad row
   // throws Error("file:line: column: reason").
-  bool next(UnitFrame& frame);
+  bool next(UnitFrame& frame) override;
+  double progress() const override;
 
   const std::string& path() const { return csv_.path(); }
   long rows() const { return rows_; }
@@ -63,6 +76,7 @@ class RawRecordingReader {
   double last_t_ = -1e300;
   long rows_ = 0;
   bool eof_ = false;
+  double size_ = 1;  // bytes, for progress()
 };
 
 // Every frame of a raw recording, in time order, to `take` (what the

@@ -1,7 +1,5 @@
 #include "pipeline/pipeline.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -11,14 +9,6 @@
 #include "tracking/evaluation.h"
 
 namespace magdot::pipeline {
-namespace {
-
-long file_size(const std::string& path) {
-  struct stat st {};
-  return ::stat(path.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : 0;
-}
-
-}  // namespace
 
 TrackingStage::TrackingStage(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
                              tracking::LocalizerOptions options, EstimateSink sink)
@@ -92,26 +82,36 @@ Pipeline::Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking
   if (cal) cal->check_against(rig);
 }
 
-PipelineCounts Pipeline::track(const std::string& recording, const EstimateSink& sink,
+PipelineCounts Pipeline::track(FrameSource& source, const EstimateSink& sink,
                                const std::function<void(double)>& progress) {
-  RawRecordingReader reader(recording, &rig_);
   TrackingStage stage(rig_, cal_, method_, options_, sink);
-  const double bytes = static_cast<double>(std::max(1L, file_size(recording)));
   UnitFrame f;
-  while (reader.next(f)) {
+  while (source.next(f)) {
     corrector_.apply(f);
     stage.feed(f);
-    if (progress && stage.counts().frames % 2048 == 0) progress(reader.bytes_read() / bytes);
+    if (progress && stage.counts().frames % 2048 == 0) progress(source.progress());
   }
   stage.finish();
   return stage.counts();
 }
 
+PipelineCounts Pipeline::track(const std::string& recording, const EstimateSink& sink,
+                               const std::function<void(double)>& progress) {
+  RawRecordingReader reader(recording, &rig_);
+  return track(reader, sink, progress);
+}
+
 PipelineCounts Pipeline::replay(const std::string& recording, const std::string& angles_out,
+                                const std::function<void(double)>& progress) {
+  RawRecordingReader reader(recording, &rig_);
+  return replay(reader, angles_out, progress);
+}
+
+PipelineCounts Pipeline::replay(FrameSource& source, const std::string& angles_out,
                                 const std::function<void(double)>& progress) {
   AnglesCsvWriter out(angles_out);
   const PipelineCounts c = track(
-      recording,
+      source,
       [&](const Joint& j, double t, const tracking::JointEstimate& e) {
         out.row(t, j.id, j.dof, e.angles.theta_deg, e.angles.phi_deg, e.sigma.sigma_theta_deg, e.sigma.sigma_phi_deg,
                 e.quality, e.chi2_per_dof, e.field_mismatch_uT);
@@ -121,9 +121,8 @@ PipelineCounts Pipeline::replay(const std::string& recording, const std::string&
   return c;
 }
 
-PipelineCounts Pipeline::localize(const std::string& recording, const std::string& poses_out,
+PipelineCounts Pipeline::localize(FrameSource& reader, const std::string& poses_out,
                                   const std::function<void(double)>& progress) {
-  RawRecordingReader reader(recording, &rig_);
   CsvWriter out(poses_out, {"t_s", "observer", "target", "x_mm", "y_mm", "z_mm", "mx", "my", "mz",
                             "moment_Am2", "residual_uT", "chi2_per_dof", "iterations", "sigma_x_mm", "sigma_y_mm",
                             "sigma_z_mm"});
@@ -136,7 +135,6 @@ PipelineCounts Pipeline::localize(const std::string& recording, const std::strin
     locs[d->id].emplace_back(p, tracking::MagnetLocalizer(p->magnet, options_));
   }
   PipelineCounts c;
-  const double bytes = static_cast<double>(std::max(1L, file_size(recording)));
   UnitFrame f;
   while (reader.next(f)) {
     ++c.frames;
@@ -159,7 +157,7 @@ PipelineCounts Pipeline::localize(const std::string& recording, const std::strin
       out.end_row();
       ++c.poses;
     }
-    if (progress && c.frames % 2048 == 0) progress(reader.bytes_read() / bytes);
+    if (progress && c.frames % 2048 == 0) progress(reader.progress());
   }
   out.close();
   return c;

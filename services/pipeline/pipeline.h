@@ -69,16 +69,20 @@ class Pipeline {
  public:
   Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
            tracking::LocalizerOptions options);
-  // Tracks every joint of `recording`: each estimate, at the proximal frame's
-  // time, goes to `sink` (skin correction applied when calibrated).
+  // Tracks every joint of the frames of `source`: each estimate, at the
+  // proximal frame's time, goes to `sink` (skin correction applied when
+  // calibrated).
+  PipelineCounts track(FrameSource& source, const EstimateSink& sink, const std::function<void(double)>& progress);
+  // Tracks every joint, writing the angles CSV (SPEC §4).
+  PipelineCounts replay(FrameSource& source, const std::string& angles_out, const std::function<void(double)>& progress);
+  // Localises every partner magnet in every frame, writing the poses CSV.
+  PipelineCounts localize(FrameSource& source, const std::string& poses_out,
+                          const std::function<void(double)>& progress);
+  // The same of a raw recording (CSV).
   PipelineCounts track(const std::string& recording, const EstimateSink& sink,
                        const std::function<void(double)>& progress);
-  // Tracks every joint of `recording`, writing the angles CSV (SPEC §4).
   PipelineCounts replay(const std::string& recording, const std::string& angles_out,
                         const std::function<void(double)>& progress);
-  // Localises every partner magnet in every frame, writing the poses CSV.
-  PipelineCounts localize(const std::string& recording, const std::string& poses_out,
-                          const std::function<void(double)>& progress);
 
  private:
   const Rig& rig_;

@@ -1,8 +1,12 @@
-// The body on ROS 2's topics: the live body demo with magdot-ros2-bridge,
-// read by a ROS 2 subscriber on the wire (tests/interop/cyclone_ros2_peer.c:
-// Cyclone DDS, types from ROS 2's message definitions through idlc). Its
-// joint states and transforms must give the skeleton the project's own
-// recorder wrote, and its URDF must pass urdfdom's check_urdf.
+// The body in ROS 2's tools. On the wire: the live body demo with
+// magdot-ros2-bridge, read by a ROS 2 subscriber (tests/interop/
+// cyclone_ros2_peer.c: Cyclone DDS, types from ROS 2's message definitions
+// through idlc). In a file: the demo recorded by `magdot echo --format
+// mcap`, read by Foxglove's MCAP and CDR readers (tests/js/check_mcap.mjs).
+// Either way the joint states and transforms must give the skeleton the
+// project's own recorder wrote, and the URDF must pass urdfdom's check_urdf;
+// the file's own topics must hold what the recorders wrote, and its raw
+// frames replay as the recording does.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,7 +14,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <array>
 #include <functional>
+#include <tuple>
 
 #include "common/kinematics.h"
 #include "common/results_csv.h"
@@ -60,26 +66,13 @@ std::pair<double, double> worst(const std::map<std::string, Pose>& got, const st
   return {mm, deg};
 }
 
-TEST(Ros2, TheLiveBodyOnRos2TopicsGivesTheRecordedSkeleton) {
-  const std::string out = scratch_dir("ros2_body"), peer_dir = out + "/ros2";
-  std::filesystem::create_directories(peer_dir);
-  ::setenv("CYCLONEDDS_URI", kCycloneLoopback, 1);
-  ASSERT_NE(std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"), nullptr) << "run by ctest, with the loopback profile";
-  const std::string d = std::to_string(60 + ::getpid() % 30);
-  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
-  ::setenv("MAGDOT_OUT", out.c_str(), 1);
-  ::setenv("MAGDOT_ROS2", "1", 1);
-  ::setenv("MAGDOT_ROS2_READERS", "1", 1);
-  Process peer(MAGDOT_CYCLONE_ROS2_PEER, {peer_dir, "5", "300"});
-  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
-  ::unsetenv("MAGDOT_ROS2");
-  ::unsetenv("MAGDOT_ROS2_READERS");
-  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
-  const RunResult p = peer.finish(false, 60);
-  ASSERT_EQ(p.exit_code, 0) << p.err;
-  std::cerr << p.err;
-
-  const std::string dir = out + "/live_body_demo";
+// What a ROS 2 reader took of the live body demo in `dir` (`ros_dir`:
+// joint_states.csv, tf.csv, tf_static.csv, robot_description.urdf): the tf
+// tree and the joint states give the recorded skeleton, the joint states
+// are the live angles, and the URDF is `magdot export`'s and passes
+// check_urdf.
+void expect_ros2_of_the_skeleton(const std::string& what, const std::string& ros_dir, const std::string& dir,
+                                 const std::string& out) {
   const Stamped want = skeleton_poses(dir + "/skeleton.csv");
   ASSERT_GT(want.size(), 900u);
   const Rig rig = load_rig(source_path("config/rigs/body.yaml"));
@@ -88,12 +81,12 @@ TEST(Ros2, TheLiveBodyOnRos2TopicsGivesTheRecordedSkeleton) {
   // tf: the fixed joints once, latched; the revolute ones per skeleton.
   // Composed from the root they give every segment its recorded pose.
   std::map<std::string, std::pair<std::string, Pose>> fixed;
-  for (const auto& r : csv_rows(peer_dir + "/tf_static.csv")) fixed[r[2]] = {r[1], pose_of(r, 3, 1e3, false)};
+  for (const auto& r : csv_rows(ros_dir + "/tf_static.csv")) fixed[r[2]] = {r[1], pose_of(r, 3, 1e3, false)};
   size_t n_fixed = 0;
   for (const auto& j : model.joints) n_fixed += !j.revolute;
   ASSERT_EQ(fixed.size(), n_fixed);
   std::map<std::string, std::map<std::string, std::pair<std::string, Pose>>> moving;  // t -> child -> (parent, pose)
-  for (const auto& r : csv_rows(peer_dir + "/tf.csv"))
+  for (const auto& r : csv_rows(ros_dir + "/tf.csv"))
     moving[t_key(std::stod(r[0]) * 1e-9)][r[2]] = {r[1], pose_of(r, 3, 1e3, false)};
   EXPECT_EQ(moving.size(), want.size()) << "one tf message per skeleton";
   double tf_mm = 0, tf_deg = 0;
@@ -118,7 +111,7 @@ TEST(Ros2, TheLiveBodyOnRos2TopicsGivesTheRecordedSkeleton) {
   // joint_states: radians per joint and axis; through the robot model they
   // give the recorded skeleton, and they are the live angles of that frame.
   std::map<std::string, std::map<std::string, double>> states;  // t -> name -> rad
-  for (const auto& r : csv_rows(peer_dir + "/joint_states.csv")) states[t_key(std::stod(r[0]) * 1e-9)][r[1]] = std::stod(r[2]);
+  for (const auto& r : csv_rows(ros_dir + "/joint_states.csv")) states[t_key(std::stod(r[0]) * 1e-9)][r[1]] = std::stod(r[2]);
   EXPECT_EQ(states.size(), want.size()) << "one joint state per skeleton";
   // Per joint, its live angles by time.
   std::map<std::string, std::map<double, AngleRow>> live;
@@ -163,21 +156,110 @@ TEST(Ros2, TheLiveBodyOnRos2TopicsGivesTheRecordedSkeleton) {
   }
   EXPECT_LT(js_mm, 2e-3);
   EXPECT_LT(js_deg, 3e-4);
-  std::printf("ros2: %zu joint states, %zu tf; tf worst %.2g mm %.2g deg, joint states worst %.2g mm %.2g deg; "
+  std::printf("%s: %zu joint states, %zu tf; tf worst %.2g mm %.2g deg, joint states worst %.2g mm %.2g deg; "
               "of %zu angles %zu of the skeleton's frame, %zu of an earlier one\n",
-              states.size(), moving.size(), tf_mm, tf_deg, js_mm, js_deg, entries, same_frame, earlier);
+              what.c_str(), states.size(), moving.size(), tf_mm, tf_deg, js_mm, js_deg, entries, same_frame, earlier);
 
   // The URDF on rt/robot_description is `magdot export --format urdf`'s,
   // and passes urdfdom's own parser.
   const RunResult urdf = run_magdot({"export", "--format", "urdf", "--rig", source_path("config/rigs/body.yaml"),
                                      "--out", out + "/body.urdf"});
   ASSERT_EQ(urdf.exit_code, 0) << urdf.err;
-  EXPECT_EQ(read_file(peer_dir + "/robot_description.urdf"), read_file(out + "/body.urdf"));
-  const RunResult check = sh("check_urdf " + peer_dir + "/robot_description.urdf");
+  EXPECT_EQ(read_file(ros_dir + "/robot_description.urdf"), read_file(out + "/body.urdf"));
+  const RunResult check = sh("check_urdf " + ros_dir + "/robot_description.urdf");
   ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
   EXPECT_NE(check.out.find("robot name is: body"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("root Link: pelvis has 3 child(ren)"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("Successfully Parsed XML"), std::string::npos) << check.out;
+}
+
+TEST(Ros2, TheLiveBodyOnRos2TopicsGivesTheRecordedSkeleton) {
+  const std::string out = scratch_dir("ros2_body"), peer_dir = out + "/ros2";
+  std::filesystem::create_directories(peer_dir);
+  ::setenv("CYCLONEDDS_URI", kCycloneLoopback, 1);
+  ASSERT_NE(std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"), nullptr) << "run by ctest, with the loopback profile";
+  const std::string d = std::to_string(60 + ::getpid() % 30);
+  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
+  ::setenv("MAGDOT_OUT", out.c_str(), 1);
+  ::setenv("MAGDOT_ROS2", "1", 1);
+  ::setenv("MAGDOT_ROS2_READERS", "1", 1);
+  Process peer(MAGDOT_CYCLONE_ROS2_PEER, {peer_dir, "5", "300"});
+  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
+  ::unsetenv("MAGDOT_ROS2");
+  ::unsetenv("MAGDOT_ROS2_READERS");
+  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
+  const RunResult p = peer.finish(false, 60);
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  std::cerr << p.err;
+
+  expect_ros2_of_the_skeleton("ros2", peer_dir, out + "/live_body_demo", out);
+}
+
+// Raw recording rows by (t_s text, unit, sensor): bx, by, bz, temp.
+std::map<std::tuple<std::string, std::string, std::string>, std::array<double, 4>> raw_rows(const std::string& path) {
+  std::map<std::tuple<std::string, std::string, std::string>, std::array<double, 4>> rows;
+  for (const auto& r : csv_rows(path))
+    rows[{t_key(std::stod(r[0])), r[1], r[2]}] = {std::stod(r[3]), std::stod(r[4]), std::stod(r[5]), std::stod(r[6])};
+  return rows;
+}
+
+TEST(Mcap, TheLiveBodyAsMcapReadsBackInFoxglovesReaders) {
+  const std::string out = scratch_dir("mcap_body"), dec = out + "/decoded";
+  std::filesystem::create_directories(dec);
+  const std::string d = std::to_string(30 + ::getpid() % 30);
+  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
+  ::setenv("MAGDOT_OUT", out.c_str(), 1);
+  ::setenv("MAGDOT_SPEED", "0", 1);
+  ::setenv("MAGDOT_MCAP", "1", 1);
+  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
+  ::unsetenv("MAGDOT_MCAP");
+  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
+  const std::string dir = out + "/live_body_demo", mcap = dir + "/live.mcap";
+  ASSERT_TRUE(std::filesystem::exists(source_path("tests/js/node_modules/@mcap/core")))
+      << "no tests/js/node_modules: run scripts/bootstrap.sh deps";
+  const RunResult check = sh("node " + source_path("tests/js/check_mcap.mjs") + " " + mcap + " " + dec);
+  std::printf("%s", check.out.c_str());
+  ASSERT_EQ(check.exit_code, 0) << check.out << check.err;
+
+  // The project's topics hold what the recorders wrote: the angles, the
+  // skeleton, and the raw frames acquisition published from session.csv
+  // (readings as float on the topic, the CSV to 0.001).
+  const AngleMatch a = compare_angles(dec + "/angles.csv", dir + "/live_angles.csv");
+  EXPECT_EQ(a.mismatch, "");
+  EXPECT_EQ(a.rows, 10010u);
+  EXPECT_LT(a.worst_theta_deg, 1e-4);
+  const auto got = csv_rows(dec + "/skeleton.csv"), want = csv_rows(dir + "/skeleton.csv");
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i][2], want[i][2]) << i;
+    for (int c : {0, 3, 4, 5, 6, 7, 8, 9}) ASSERT_NEAR(std::stod(got[i][c]), std::stod(want[i][c]), 1.5e-6) << i << "," << c;
+  }
+  const auto raw = raw_rows(dec + "/raw.csv"), session = raw_rows(dir + "/session.csv");
+  ASSERT_EQ(raw.size(), session.size());
+  double worst_uT = 0;
+  for (const auto& [k, v] : session) {
+    auto it = raw.find(k);
+    ASSERT_NE(it, raw.end()) << std::get<0>(k) << " " << std::get<1>(k) << " " << std::get<2>(k);
+    for (int c = 0; c < 4; ++c) worst_uT = std::max(worst_uT, std::abs(it->second[c] - v[c]));
+  }
+  EXPECT_LT(worst_uT, 1e-3);
+
+  // ROS 2's topics in the file, as a ROS 2 reader takes them on the wire.
+  expect_ros2_of_the_skeleton("mcap", dec, dir, out);
+
+  // `magdot replay` reads the raw frames back: the angles of session.csv's
+  // replay, but for the readings' float rounding on the topic.
+  const std::string rig = source_path("config/rigs/body.yaml");
+  for (const auto& [in, to] : {std::pair{mcap, out + "/replay_mcap.csv"}, {dir + "/session.csv", out + "/replay_csv.csv"}}) {
+    const RunResult r = run_magdot({"replay", "--rig", rig, "--cal", dir + "/cal.yaml", "--input", in, "--out", to});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const AngleMatch rep = compare_angles(out + "/replay_mcap.csv", out + "/replay_csv.csv");
+  EXPECT_EQ(rep.mismatch, "");
+  EXPECT_EQ(rep.rows, 10010u);
+  EXPECT_LT(rep.worst_theta_deg, 0.005);
+  std::printf("mcap: replay of the file against the recording's: %zu rows, worst %.2g deg; raw readings worst %.2g uT\n",
+              rep.rows, rep.worst_theta_deg, worst_uT);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 add_executable(magdot
   calibrate_verb.cpp
   crlb_verb.cpp
+  echo_mcap.cpp
   echo_verb.cpp
   export_verb.cpp
   health_verb.cpp
@@ -12,4 +13,4 @@ add_executable(magdot
   security_verb.cpp
   simulate_verb.cpp
   track_verbs.cpp)
-target_link_libraries(magdot PRIVATE magdot_acquisition magdot_acquisition_serial magdot_pipeline magdot_calibration magdot_tracking magdot_common magdot_dds magdot_cli magdot_export magdot_ros2 CLI11::CLI11)
+target_link_libraries(magdot PRIVATE magdot_acquisition magdot_acquisition_serial magdot_pipeline magdot_calibration magdot_tracking magdot_common magdot_dds magdot_cli magdot_export magdot_ros2_msgs CLI11::CLI11)

@@ -18,6 +18,7 @@
 #include "dds/status.h"
 #include "pipeline/time_order.h"
 #include "magdot_idl/magdotPubSubTypes.h"
+#include "echo.h"
 #include "verbs.h"
 
 namespace magdot::cli {
@@ -34,12 +35,6 @@ std::string gap_counts(const dds::SequenceGaps& g) {
   return "missing=" + std::to_string(g.missing()) + " sessions=" + std::to_string(g.sessions());
 }
 
-struct EchoOpts {
-  std::string topic, out = "-";
-  long count = 0;
-  double idle_s = 0, timeout_s = 0, reorder_window_s = 5.0;
-  int domain = -1;
-};
 
 // Takes samples until --count are in, --idle seconds pass without one (after
 // the first), --timeout seconds pass in all, or a signal; then `done`
@@ -200,13 +195,18 @@ long echo(const EchoOpts& o) {
 
 void add_echo_verb(CLI::App& app) {
   auto o = std::make_shared<EchoOpts>();
-  auto* cmd = app.add_subcommand("echo", "Subscribe to a MagDot topic and write what arrives as CSV");
-  cmd->add_option("TOPIC", o->topic, "magdot/raw, magdot/calibrated, magdot/magnet_pose, magdot/joint_angles, "
-                                     "magdot/skeleton, magdot/calibration or magdot/status")
+  auto* cmd = app.add_subcommand("echo", "Subscribe to MagDot topics and write what arrives as CSV or MCAP");
+  cmd->add_option("TOPIC", o->topics, "magdot/raw, magdot/calibrated, magdot/magnet_pose, magdot/joint_angles, "
+                                      "magdot/skeleton, magdot/calibration or magdot/status (one for CSV, any for MCAP)")
       ->required()
       ->check(CLI::IsMember({dds::kRawTopic, dds::kCalibratedTopic, dds::kMagnetPoseTopic, dds::kJointAnglesTopic,
                              dds::kSkeletonTopic, dds::kCalibrationTopic, dds::kStatusTopic}));
-  cmd->add_option("--out", o->out, "File to write (default -: standard output)");
+  cmd->add_option("--out", o->out, "File to write (default -: standard output; MCAP needs a file)");
+  cmd->add_option("--format", o->format, "csv (default) or mcap (docs/formats.md)")
+      ->check(CLI::IsMember({"csv", "mcap"}));
+  cmd->add_option("--rig", o->rig, "MCAP with magdot/skeleton: also /joint_states, /tf, /tf_static and "
+                                   "/robot_description, from this rig's body (docs/ros2.md)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--count", o->count, "Stop after this many samples (default 0: no limit)")
       ->check(CLI::NonNegativeNumber);
   // Spans of time: up to the day any span of MagDot may take (limits.h).
@@ -221,9 +221,20 @@ void add_echo_verb(CLI::App& app) {
   dds::add_domain_option(*cmd, o->domain);
   dds::add_security_option(*cmd);
   cmd->callback([o] {
+    for (size_t i = 0; i < o->topics.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (o->topics[i] == o->topics[j]) fail("", 0, "TOPIC", "'" + o->topics[i] + "' given twice");
+    if (o->format == "csv") {
+      if (o->topics.size() != 1) fail("", 0, "TOPIC", "CSV takes one topic (MCAP takes several: --format mcap)");
+      if (!o->rig.empty()) fail("", 0, "--rig", "taken by --format mcap only");
+      o->topic = o->topics.front();
+    }
     dds::install_signal_handlers();
     dds::enable_exit_watchdog();
-    echo(*o);
+    if (o->format == "mcap")
+      echo_mcap(*o);
+    else
+      echo(*o);
   });
 }
 

@@ -1,4 +1,5 @@
-// magdot localize, replay and eval (SPEC §5).
+// magdot localize, replay and eval (SPEC §5); the recording a raw CSV or
+// an MCAP file of `magdot echo --format mcap`.
 #include <cmath>
 #include <cstdio>
 
@@ -6,6 +7,7 @@
 #include "common/calibration_file.h"
 #include "common/error.h"
 #include "common/results_csv.h"
+#include "dds/mcap_frames.h"
 #include "pipeline/pipeline.h"
 #include "cli/tracker_options.h"
 #include "progress.h"
@@ -27,7 +29,7 @@ struct TrackOpts {
 void add_track_options(CLI::App* cmd, TrackOpts& o, const char* out_help, bool with_method) {
   cmd->add_option("--rig", o.rig, "Rig YAML file")->required();
   cmd->add_option("--cal", o.cal, "Calibration file (magdot calibrate)");
-  cmd->add_option("--input", o.input, "Raw recording (session.csv)")->required();
+  cmd->add_option("--input", o.input, "Raw recording (session.csv, or an MCAP file with magdot/raw)")->required();
   cmd->add_option("--out", o.out, out_help)->required();
   cmd->add_option("--summary", o.summary,
                   "Also write the counts to this file as one machine-readable line: '<verb>: received=N "
@@ -56,7 +58,8 @@ void add_track_verbs(CLI::App& app) {
     if (!lo->cal.empty()) cal = calibration::load_calibration(lo->cal);
     Pipeline p(rig, cal ? &*cal : nullptr, tracking::Method::kJoint, lo->localizer);
     Progress progress("localize");
-    const PipelineCounts c = p.localize(lo->input, lo->out, [&](double f) { progress.update(f); });
+    const auto source = dds::open_frame_source(lo->input, rig);
+    const PipelineCounts c = p.localize(*source, lo->out, [&](double f) { progress.update(f); });
     progress.done();
     std::printf("%s: %s%s\n", lo->out.c_str(), format_counts(c).c_str(), cal ? "" : kUncalibrated);
     write_summary(*lo, "localize", c);
@@ -71,7 +74,8 @@ void add_track_verbs(CLI::App& app) {
     if (!ro->cal.empty()) cal = calibration::load_calibration(ro->cal);
     Pipeline p(rig, cal ? &*cal : nullptr, ro->method, ro->localizer);
     Progress progress("replay");
-    const PipelineCounts c = p.replay(ro->input, ro->out, [&](double f) { progress.update(f); });
+    const auto source = dds::open_frame_source(ro->input, rig);
+    const PipelineCounts c = p.replay(*source, ro->out, [&](double f) { progress.update(f); });
     progress.done();
     std::printf("%s: %s%s\n", ro->out.c_str(), format_counts(c).c_str(), cal ? "" : kUncalibrated);
     write_summary(*ro, "replay", c);

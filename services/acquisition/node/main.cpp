@@ -11,6 +11,7 @@
 #include "common/recording.h"
 #include "common/rig.h"
 #include "dds/convert.h"
+#include "dds/mcap_frames.h"
 #include "dds/service.h"
 
 namespace magdot {
@@ -59,7 +60,7 @@ int service_main(int argc, char** argv) {
   double speed = 1.0;
   bool resume = false;
   app.add_option("--rig", rig_path, "Rig YAML file")->required()->check(CLI::ExistingFile);
-  auto* in = app.add_option("--input", input, "Raw recording to publish (session.csv, SPEC §4)");
+  auto* in = app.add_option("--input", input, "Raw recording to publish (session.csv, SPEC §4, or an MCAP file of magdot echo --format mcap)");
   app.add_option("--scenario", scenario, "Scenario to simulate live instead (config/scenarios/)")->excludes(in);
   auto* ser = app.add_option("--serial", serial,
                               "A unit's serial line (a tty, or the pty magdot-device-sim prints); repeat it, one per "
@@ -83,8 +84,8 @@ int service_main(int argc, char** argv) {
     if (!serial.empty()) return run_serial(rig, serial, baud, so, resume);
     std::optional<sim::Scenario> sc;
     if (!scenario.empty()) sc = sim::load_scenario(scenario, rig);
-    std::optional<RawRecordingReader> reader;
-    if (!input.empty()) reader.emplace(input, &rig);
+    std::unique_ptr<FrameSource> reader;
+    if (!input.empty()) reader = dds::open_frame_source(input, rig);
     acquisition::AcquisitionService service(rig, speed, dds::domain_from_env(so.domain), resume);
     dds::note_security("magdot-acquisition");
     dds::wait_for_subscribers(service.output(), so, dds::kRawTopic);

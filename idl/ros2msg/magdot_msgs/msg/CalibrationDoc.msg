@@ -1,0 +1,4 @@
+string<=32 rig
+int64 stamp_ns
+string source
+string yaml

@@ -1,0 +1,10 @@
+string<=32 joint
+int64 stamp_ns
+uint8 dof
+float64 theta_deg
+float64 phi_deg
+float64 sigma_theta_deg
+float64 sigma_phi_deg
+uint32 quality
+uint64 session
+uint64 seq

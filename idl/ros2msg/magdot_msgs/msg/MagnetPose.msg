@@ -1,0 +1,11 @@
+string<=32 observer
+string<=32 target
+int64 stamp_ns
+float64[3] position_mm
+float64[3] moment_dir
+float64 moment_am2
+float64[3] background_ut
+float64[6] position_cov_mm2
+float64 residual_ut
+uint32 iterations
+bool valid

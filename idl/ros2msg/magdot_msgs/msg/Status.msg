@@ -1,0 +1,12 @@
+string<=64 service
+int64 stamp_ns
+float64 rate_hz
+uint64 received
+uint64 published
+uint64 dropped
+uint64 refused
+uint64 lost
+string<=256 last_error
+uint64 consumed
+int64 stream_stamp_ns
+uint64 sessions
