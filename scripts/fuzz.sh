@@ -3,7 +3,7 @@
 # float-cast-overflow), built with clang into build-fuzz/ (apart from the
 # other builds).
 #
-#   bash scripts/fuzz.sh TARGET SECONDS     TARGET: rig, scenario, calibration, recording, results, serial
+#   bash scripts/fuzz.sh TARGET SECONDS     TARGET: rig, scenario, calibration, recording, results, serial, mcap
 #
 # The run starts from the seed corpus (tests/fuzz/corpus/TARGET) and keeps
 # what it finds in build-fuzz/corpus/TARGET; a failing input is written to
@@ -15,8 +15,8 @@ set -euo pipefail
 case "${1:-}" in -h|--help|"") sed -n '2,14p' "$0"; exit 0 ;; esac
 target=$1
 seconds=${2:?"give the seconds to fuzz for"}
-case "$target" in rig|scenario|calibration|recording|results|serial) ;;
-  *) echo "fuzz.sh: unknown target '$target' (rig, scenario, calibration, recording, results, serial)" >&2; exit 2 ;;
+case "$target" in rig|scenario|calibration|recording|results|serial|mcap) ;;
+  *) echo "fuzz.sh: unknown target '$target' (rig, scenario, calibration, recording, results, serial, mcap)" >&2; exit 2 ;;
 esac
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${MAGDOT_FUZZ_BUILD_DIR:-$root/build-fuzz}

@@ -37,7 +37,7 @@ magdot_test(dependency_test SOURCES integration/dependency_test.cpp LIBS magdot_
 add_dependencies(dependency_test magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
 magdot_test(package_test SOURCES integration/package_test.cpp LIBS magdot_tracking LABELS integration DDS)
 add_dependencies(package_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model
-                 magdot_client magdot_debian_docs)
+                 magdot-ros2-bridge magdot_client magdot_debian_docs)
 magdot_test(limits_test SOURCES integration/limits_test.cpp LIBS magdot_common LABELS integration)
 add_dependencies(limits_test magdot)
 magdot_test(physics_test
@@ -75,6 +75,7 @@ set_tests_properties(KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers PRO
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp body_model/cadence_test.cpp LIBS magdot_body_model)
 magdot_test(ros2_test SOURCES ros2/robot_model_test.cpp LIBS magdot_ros2)
+magdot_test(mcap_test SOURCES mcap/mcap_test.cpp LIBS magdot_dds magdot_ros2_msgs)
 magdot_test(deploy_test SOURCES integration/deploy_test.cpp LIBS magdot_common LABELS integration)
 magdot_test(security_test SOURCES integration/security_test.cpp LIBS magdot_common LABELS integration DDS)
 add_dependencies(security_test magdot magdot-acquisition magdot-calibration magdot-tracking cyclone_peer)

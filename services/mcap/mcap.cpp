@@ -262,9 +262,14 @@ bool McapReader::read(const std::function<bool(const Schema&, const Channel&, co
       }
       case kChunk:
         fail(path_, 0, "", "a Chunk record at byte " + std::to_string(at) + ": chunked MCAP files are not read here");
-      case kFooter:
+      case kFooter: {
+        char magic[kMagicSize];
+        if (std::fread(magic, 1, kMagicSize, f_.get()) != kMagicSize || std::memcmp(magic, kMagic, kMagicSize) != 0)
+          fail(path_, 0, "", "no MCAP magic after the Footer at byte " + std::to_string(at) + " (a cut file?)");
+        pos_ += kMagicSize;
         done_ = true;
         break;
+      }
       default:
         break;  // records of no concern to the messages (indexes, attachments, metadata, summary)
     }

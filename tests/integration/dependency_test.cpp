@@ -4,7 +4,7 @@
 // this build made read for what they hold. Each stage links only what it
 // uses: no Ceres in the acquisition, calibration or body-model service;
 // Fast DDS only in the DDS layer (services/dds, the services' node
-// libraries, the SDK) and the programs.
+// libraries, the SDK, the ROS 2 types and their messages) and the programs.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -70,7 +70,7 @@ const std::string& graph_text() {
 }
 
 bool in_dds_layer(const std::string& target) {
-  static const std::regex layer("magdot_dds|magdot_idl|magdot_client|magdot_[a-z_]+_node");
+  static const std::regex layer("magdot_dds|magdot_(ros2_)?idl|magdot_ros2_msgs|magdot_client|magdot_[a-z0-9_]+_node");
   return std::regex_match(target, layer);
 }
 

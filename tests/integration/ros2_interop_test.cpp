@@ -260,6 +260,20 @@ TEST(Mcap, TheLiveBodyAsMcapReadsBackInFoxglovesReaders) {
   EXPECT_LT(rep.worst_theta_deg, 0.005);
   std::printf("mcap: replay of the file against the recording's: %zu rows, worst %.2g deg; raw readings worst %.2g uT\n",
               rep.rows, rep.worst_theta_deg, worst_uT);
+
+  // magdot-acquisition publishes the file's raw frames as it does a recording's.
+  Process echo(MAGDOT_BIN, {"echo", "magdot/raw", "--count", "20020", "--timeout", "120", "--out", out + "/again.csv"});
+  const RunResult acq = Process("magdot-acquisition", {"--rig", rig, "--input", mcap, "--speed", "0", "--wait-subscribers", "1"})
+                            .finish(false, 120);
+  ASSERT_EQ(acq.exit_code, 0) << acq.err;
+  EXPECT_EQ(count_in(acq.err, "acquisition", "published"), 20020);
+  ASSERT_EQ(echo.finish(false, 60).exit_code, 0);
+  const auto again = raw_rows(out + "/again.csv");
+  ASSERT_EQ(again.size(), session.size());
+  double worst_again = 0;
+  for (const auto& [k, v] : session)
+    for (int c = 0; c < 4; ++c) worst_again = std::max(worst_again, std::abs(again.at(k)[c] - v[c]));
+  EXPECT_LT(worst_again, 1e-3);
 }
 
 }  // namespace

@@ -11,6 +11,9 @@
 //
 //   node check_mcap.mjs FILE.mcap OUT_DIR
 //
+// With OUT_DIR "--dump", it writes every decoded message to standard output
+// instead, one line each: TOPIC JSON (bigints as numbers, arrays as lists).
+//
 // Prints one line per channel; exits 1 with the first fault.
 import { readFileSync, writeFileSync } from 'node:fs';
 import { McapIndexedReader, McapStreamReader } from '@mcap/core';
@@ -18,6 +21,7 @@ import { parse } from '@foxglove/rosmsg';
 import { MessageReader } from '@foxglove/rosmsg2-serialization';
 
 const [path, outDir] = process.argv.slice(2);
+const dump = outDir === '--dump';
 const die = (msg) => { console.error(`check_mcap: ${msg}`); process.exit(1); };
 const bytes = new Uint8Array(readFileSync(path));
 
@@ -58,6 +62,10 @@ for (let r; (r = stream.nextRecord()) !== undefined;) {
   const reader = readers.get(r.channelId);
   const m = reader.readMessage(r.data);
   if (reader.lastReadHadTrailingBytes()) die(`${ch.topic} message ${r.sequence}: bytes left after its ${ch.schema}`);
+  if (dump) {
+    console.log(`${ch.topic} ${JSON.stringify(m, (k, v) => typeof v === 'bigint' ? Number(v) : ArrayBuffer.isView(v) ? Array.from(v) : v)}`);
+    continue;
+  }
   switch (ch.topic) {
     case 'magdot/raw':
       if (BigInt(m.stamp_ns) !== r.publishTime) die(`magdot/raw message ${r.sequence}: publish time is not its stamp`);
@@ -94,13 +102,14 @@ if (BigInt(stats.messageCount) !== messages) die(`Statistics count ${stats.messa
 for (const [id, n] of counts) {
   const want = stats.channelMessageCounts.get(id) ?? 0n;
   if (BigInt(want) !== BigInt(n)) die(`${channels.get(id).topic}: Statistics count ${want}, the file holds ${n}`);
-  console.log(`check_mcap: ${channels.get(id).topic} (${channels.get(id).schema}): ${n} messages`);
+  if (!dump) console.log(`check_mcap: ${channels.get(id).topic} (${channels.get(id).schema}): ${n} messages`);
 }
 const tf = 'stamp_ns,parent,child,x_m,y_m,z_m,qx,qy,qz,qw';
 const files = {
   raw: 't_s,unit,sensor,bx_uT,by_uT,bz_uT,temp_C', angles: 't_s,joint,theta_deg,phi_deg',
   skeleton: 't_s,body,segment,x_mm,y_mm,z_mm,qw,qx,qy,qz', joint_states: 'stamp_ns,name,position_rad', tf, tf_static: tf,
 };
+if (dump) process.exit(0);
 for (const [name, header] of Object.entries(files)) writeFileSync(`${outDir}/${name}.csv`, [header, ...out[name], ''].join('\n'));
 if (urdf !== null) writeFileSync(`${outDir}/robot_description.urdf`, urdf);
 console.log(`check_mcap: ${messages} messages in time order, ${channels.size} channels, summary as the file`);
