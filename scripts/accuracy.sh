@@ -11,6 +11,10 @@ magdot="$build/bin/magdot"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 out=${MAGDOT_ACCURACY_OUT:-$root/docs/accuracy.md}
+# The figures (magdot plot), beside the table: DIR/accuracy/SCENARIO/*.png.
+figures=$(dirname "$out")/accuracy
+rm -rf "$figures.tmp"
+mkdir -p "$figures.tmp"
 
 # rig scenario published-figure(s) (MagDot paper, model evaluation)
 cases=(
@@ -57,7 +61,10 @@ for c in "${cases[@]}"; do
     "$magdot" replay --method "$m" --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --out "$d/$m.csv" >/dev/null
     "$magdot" eval --truth "$d/truth.csv" --angles "$d/$m.csv" --skip "$skip" > "$d/$m.eval"
   done
-  "$magdot" crlb --rig "$r" --scenario "$s" > "$d/crlb.txt"
+  "$magdot" crlb --rig "$r" --scenario "$s" --out "$d/crlb.csv" > "$d/crlb.txt"
+  "$magdot" plot --angles "$d/joint.csv" --truth "$d/truth.csv" --crlb "$d/crlb.csv" --out "$d/figures" >/dev/null
+  mkdir -p "$figures.tmp/$sc"
+  cp "$d"/figures/*.png "$figures.tmp/$sc/"
   bound=$(awk 'NR>1 {printf "%.3f", $3; if ($5 != "-") printf "/%.3f", $5; exit}' "$d/crlb.txt")
   joint=$(rmse "$d/joint.eval")
   ratio=$(awk -v a="$joint" -v b="$bound" 'BEGIN {n = split(a, x, "/"); split(b, y, "/");
@@ -69,5 +76,26 @@ done
   echo "elbow_skin is evaluated after its calibration holds (from 14 s); its bound is over the"
   echo "whole session, and the skin scale (< 1) also shrinks the noise, so its ratio can fall below 1."
 } >> "$out.tmp"
+{
+  echo
+  echo "## Figures"
+  echo
+  echo "Drawn by \`magdot plot\` from the same runs (default estimator): the angle against the"
+  echo "truth with its ±σ band and the flagged frames, the error against the angle, its"
+  echo "histogram, the RMS error in windows over the session, and the Cramér-Rao bound along"
+  echo "the session beside the error reached."
+  for c in "${cases[@]}"; do
+    read -r rig sc published <<<"$c"
+    echo
+    echo "### $sc"
+    echo
+    for f in "$figures.tmp/$sc"/*.png; do
+      n=$(basename "$f" .png)
+      echo "![$sc: $n](accuracy/$sc/$n.png)"
+    done
+  done
+} >> "$out.tmp"
+rm -rf "$figures"
+mv "$figures.tmp" "$figures"
 mv "$out.tmp" "$out"
 cat "$out"

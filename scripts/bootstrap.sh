@@ -35,15 +35,18 @@ packages=(
   docker.io docker-compose                    # the image and the compose deployment, tested with a daemon of their own
   gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi  # the unit's firmware for the nRF52832
   liburdfdom-tools                            # check_urdf: the URDF of the ROS 2 bridge and magdot export
+  libboost-dev nlohmann-json3-dev             # magdot view: HTTP and WebSocket (Boost.Beast), JSON
+  gnuplot-nox                                 # magdot plot: the figures (PNG, SVG)
+  chromium                                    # the viewer's page in a headless browser (tests)
 )
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-# Node for the tests' independent readers (tests/js: three.js, Foxglove's
-# MCAP and CDR readers): Debian's nodejs and npm when the machine has no
-# node of its own.
+# Node for npm (three.js for the viewer's page; the tests' independent
+# readers and browser driver in tests/js): Debian's nodejs and npm when the
+# machine has no node of its own.
 command -v node >/dev/null && command -v npm >/dev/null || missing+=(nodejs npm)
 if [ ${#missing[@]} -gt 0 ]; then
   echo "==> installing Debian packages: ${missing[*]}"
@@ -56,11 +59,14 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-# The tests' npm packages, at the versions of tests/js/package-lock.json.
-if ! cmp -s "$root/tests/js/package-lock.json" "$root/tests/js/node_modules/.magdot-lock"; then
-  echo "==> installing the tests' npm packages (tests/js)"
-  (cd "$root/tests/js" && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json node_modules/.magdot-lock)
-fi
+# The npm packages at the versions of their package-lock.json: the
+# viewer's page (three.js, copied into the build) and the tests' readers.
+for dir in "$root/tools/view/web" "$root/tests/js"; do
+  if ! cmp -s "$dir/package-lock.json" "$dir/node_modules/.magdot-lock"; then
+    echo "==> installing npm packages (${dir#"$root"/})"
+    (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json node_modules/.magdot-lock)
+  fi
+done
 
 [ "$mode" = deps ] && exit 0
 

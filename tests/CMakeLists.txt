@@ -108,6 +108,10 @@ target_compile_definitions(interop_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BIN
 add_dependencies(interop_test cyclone_peer cyclone_oversize magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
 magdot_test(export_test SOURCES integration/export_test.cpp LIBS magdot_common LABELS integration DDS)
 add_dependencies(export_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
+magdot_test(view_test SOURCES integration/view_test.cpp LIBS magdot_common LABELS integration DDS)
+add_dependencies(view_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
+magdot_test(plot_test SOURCES integration/plot_test.cpp LIBS magdot_common LABELS integration)
+add_dependencies(plot_test magdot)
 magdot_test(ros2_interop_test SOURCES integration/ros2_interop_test.cpp LIBS magdot_ros2 LABELS integration DDS)
 target_compile_definitions(ros2_interop_test PRIVATE MAGDOT_CYCLONE_ROS2_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_ros2_peer")
 add_dependencies(ros2_interop_test cyclone_ros2_peer magdot magdot-acquisition magdot-calibration magdot-tracking

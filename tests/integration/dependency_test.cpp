@@ -70,7 +70,7 @@ const std::string& graph_text() {
 }
 
 bool in_dds_layer(const std::string& target) {
-  static const std::regex layer("magdot_dds|magdot_(ros2_)?idl|magdot_ros2_msgs|magdot_client|magdot_[a-z0-9_]+_node");
+  static const std::regex layer("magdot_dds|magdot_(ros2_)?idl|magdot_ros2_msgs|magdot_view|magdot_client|magdot_[a-z0-9_]+_node");
   return std::regex_match(target, layer);
 }
 

@@ -327,6 +327,45 @@ std::vector<Case> cases() {
         [&, verb](auto d) { return std::vector<std::string>{verb, "--rig", f.rig, "--cal", f.cal, "--input", f.session, "--out", out(d)}; },
         "^magdot: DIR/out\\.csv: write failed: File too large$", 1, "4096");
   }
+  // an MCAP file for replay: refused by the byte where it breaks
+  add("replay", "a cut MCAP file",
+      [&](auto d) {
+        const std::string m = read_file(source_path("tests/fuzz/corpus/mcap/elbow_raw.mcap"));
+        return std::vector<std::string>{"replay", "--rig", f.rig, "--cal", f.cal, "--input", put(d, "c.mcap", m.substr(0, 3000)),
+                                        "--out", out(d)};
+      },
+      "^magdot: DIR/c\\.mcap: .*at byte \\d+");
+  // export: the old output stays
+  add("export", "an unknown joint",
+      [&](auto d) {
+        return std::vector<std::string>{"export", "--format", "bvh", "--rig", f.rig, "--input",
+                                        put(d, "a.csv", "t_s,joint,theta_deg,phi_deg\n0,knee,1,\n"), "--out", out(d)};
+      },
+      "^magdot: DIR/a\\.csv:2: joint: unknown joint 'knee'");
+  add("export", "frames not evenly spaced",
+      [&](auto d) {
+        return std::vector<std::string>{"export", "--format", "bvh", "--rig", f.rig, "--input",
+                                        put(d, "a.csv", "t_s,joint,theta_deg,phi_deg\n0,elbow,1,\n0.02,elbow,2,\n0.1,elbow,3,\n"),
+                                        "--out", out(d)};
+      },
+      "^magdot: DIR/a\\.csv: t_s: frames at .* the format needs evenly spaced frames$");
+  add("export", "a skeleton without a segment",
+      [&](auto d) {
+        return std::vector<std::string>{"export", "--format", "mot", "--rig", f.rig, "--input",
+                                        put(d, "k.csv", "t_s,body,segment,x_mm,y_mm,z_mm,qw,qx,qy,qz\n0,b,proximal,0,0,0,1,0,0,0\n"),
+                                        "--out", out(d)};
+      },
+      "^magdot: DIR/k\\.csv:2: segment: the frame at t_s 0\\.0+ has no segment 'distal'$");
+  add("export", "a full disk",
+      [&](auto d) { return std::vector<std::string>{"export", "--format", "mot", "--rig", f.rig, "--input", f.truth, "--out", out(d)}; },
+      "^magdot: DIR/out\\.csv: write failed: File too large$", 1, "1024");
+  // echo: refused before it joins the domain
+  add("echo", "two topics as CSV",
+      [&](auto d) { return std::vector<std::string>{"echo", "magdot/raw", "magdot/skeleton", "--out", out(d)}; },
+      "^magdot: TOPIC: CSV takes one topic");
+  add("echo", "MCAP to standard output",
+      [&](auto d) { return std::vector<std::string>{"echo", "--format", "mcap", "magdot/raw"}; },
+      "^magdot: --out: an MCAP file is written to a file, not standard output$");
   // eval
   add("eval", "θ = 1e308",
       [&](auto d) {

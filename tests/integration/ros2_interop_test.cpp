@@ -132,7 +132,7 @@ void expect_ros2_of_the_skeleton(const std::string& what, const std::string& ros
     return 0;
   };
   double js_mm = 0, js_deg = 0;
-  size_t same_frame = 0, earlier = 0, entries = 0;
+  size_t same_frame = 0, earlier = 0, entries = 0, partial = 0;
   for (const auto& [t, names] : states) {
     ASSERT_TRUE(want.count(t)) << t;
     std::map<std::string, Angles> angles;
@@ -150,15 +150,18 @@ void expect_ros2_of_the_skeleton(const std::string& what, const std::string& ros
       ASSERT_NE(found, 0) << j.id << " at " << t << " s: angles of no live row";
       (found == 1 ? same_frame : earlier) += 1;
     }
-    ASSERT_EQ(angles.size(), rig.joints.size()) << "a joint state without every joint at " << t;
+    // A joint without a reading yet is left out, and the skeleton holds its
+    // zero pose: the poses below check that too.
+    partial += angles.size() < rig.joints.size();
     const auto [mm, deg] = worst(model.link_poses(angles), want.at(t));
     js_mm = std::max(js_mm, mm), js_deg = std::max(js_deg, deg);
   }
   EXPECT_LT(js_mm, 2e-3);
   EXPECT_LT(js_deg, 3e-4);
+  EXPECT_LT(partial, 50u) << "joints without a reading past the first second";
   std::printf("%s: %zu joint states, %zu tf; tf worst %.2g mm %.2g deg, joint states worst %.2g mm %.2g deg; "
-              "of %zu angles %zu of the skeleton's frame, %zu of an earlier one\n",
-              what.c_str(), states.size(), moving.size(), tf_mm, tf_deg, js_mm, js_deg, entries, same_frame, earlier);
+              "of %zu angles %zu of the skeleton's frame, %zu of an earlier one; %zu joint states without every joint\n",
+              what.c_str(), states.size(), moving.size(), tf_mm, tf_deg, js_mm, js_deg, entries, same_frame, earlier, partial);
 
   // The URDF on rt/robot_description is `magdot export --format urdf`'s,
   // and passes urdfdom's own parser.

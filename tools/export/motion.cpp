@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <optional>
 
 #include "common/csv.h"
@@ -36,7 +37,9 @@ Motion from_angles(const Rig& rig, const Body& body, const std::string& path) {
   };
   for (const AngleRow& r : read_angles(path)) {
     const Joint* j = rig.find_joint(r.joint);
-    if (!j) fail(path, r.line, "joint", "unknown joint '" + r.joint + "' (not in " + rig.source + ")");
+    if (!j)
+      fail(path, r.line, "joint",
+           "unknown joint '" + r.joint + "' (not in " + std::filesystem::path(rig.source).filename().string() + ")");
     if (t && r.t_s < *t) fail(path, r.line, "t_s", "time goes back");
     if (!t || r.t_s != *t) close_frame(), t = r.t_s;
     if (now.count(r.joint)) fail(path, r.line, "joint", "a second row of joint '" + r.joint + "' at the same t_s");

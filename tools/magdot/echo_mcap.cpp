@@ -138,7 +138,7 @@ long echo_mcap(const EchoOpts& o) {
     const uint16_t ch = rec.channel(t, magdot_types().at(t));
     if (t == dds::kRawTopic || t == dds::kCalibratedTopic) {
       taps.push_back(std::make_unique<TopicTap<msg::UnitFramePubSubType>>(
-          node, t, dds::Durability::kStream, [&, ch](const msg::UnitFrame& m) {
+          node, t, echo_durability(t), [&, ch](const msg::UnitFrame& m) {
             UnitFrame f;
             f.unit = m.unit().to_string();
             f.t_s = dds::to_seconds(m.stamp_ns());
@@ -148,11 +148,11 @@ long echo_mcap(const EchoOpts& o) {
           }));
     } else if (t == dds::kMagnetPoseTopic) {
       taps.push_back(std::make_unique<TopicTap<msg::MagnetPosePubSubType>>(
-          node, t, dds::Durability::kStream,
+          node, t, echo_durability(t),
           [&, ch](const msg::MagnetPose& m) { rec.write(ch, m.stamp_ns(), dds::to_cdr<msg::MagnetPosePubSubType>(m)); }));
     } else if (t == dds::kJointAnglesTopic) {
       taps.push_back(std::make_unique<TopicTap<msg::JointAnglesPubSubType>>(
-          node, t, dds::Durability::kStream,
+          node, t, echo_durability(t),
           [&, ch](const msg::JointAngles& m) { rec.write(ch, m.stamp_ns(), dds::to_cdr<msg::JointAnglesPubSubType>(m)); }));
     } else if (t == dds::kSkeletonTopic) {
       uint16_t js = 0, tf = 0;
@@ -167,7 +167,7 @@ long echo_mcap(const EchoOpts& o) {
         rec.write(desc, 0, dds::to_cdr<std_msgs::msg::StringPubSubType>(d));
       }
       taps.push_back(std::make_unique<TopicTap<msg::SkeletonPubSubType>>(
-          node, t, dds::Durability::kStream, [&, ch, js, tf](const msg::Skeleton& m) {
+          node, t, echo_durability(t), [&, ch, js, tf](const msg::Skeleton& m) {
             rec.write(ch, m.stamp_ns(), dds::to_cdr<msg::SkeletonPubSubType>(m));
             if (!model) return;
             const auto angles = ros2::skeleton_angles(m);
@@ -178,30 +178,22 @@ long echo_mcap(const EchoOpts& o) {
           }));
     } else if (t == dds::kCalibrationTopic) {
       taps.push_back(std::make_unique<TopicTap<msg::CalibrationDocPubSubType>>(
-          node, t, dds::Durability::kLatched,
+          node, t, echo_durability(t),
           [&, ch](const msg::CalibrationDoc& m) { rec.write(ch, m.stamp_ns(), dds::to_cdr<msg::CalibrationDocPubSubType>(m)); }));
     } else {
       taps.push_back(std::make_unique<TopicTap<msg::StatusPubSubType>>(
-          node, t, dds::Durability::kLatched,
+          node, t, echo_durability(t),
           [&, ch](const msg::Status& m) { rec.write(ch, m.stamp_ns(), dds::to_cdr<msg::StatusPubSubType>(m)); }));
     }
   }
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
+  EchoStop stop(o);
   long n = 0;
-  while (!dds::stop_requested() && (o.count == 0 || n < o.count)) {
-    const auto now = std::chrono::steady_clock::now();
-    if (o.timeout_s > 0 && now - start > std::chrono::duration<double>(o.timeout_s)) break;
-    if (o.idle_s > 0 && n > 0 && now - last > std::chrono::duration<double>(o.idle_s)) break;
+  while (!stop.reached(n)) {
     bool any = false;
     for (auto& t : taps)
-      while ((o.count == 0 || n < o.count) && t->poll(std::chrono::milliseconds(0))) any = true, ++n;
-    if (any) {
-      last = std::chrono::steady_clock::now();
-    } else {
-      // Nothing held anywhere: wait on the first reader a little.
-      if (taps.front()->poll(std::chrono::milliseconds(20))) ++n, last = std::chrono::steady_clock::now();
-    }
+      while (!stop.reached(n) && t->poll(std::chrono::milliseconds(0))) any = true, ++n, stop.took();
+    // Nothing held anywhere: wait on the first reader a little.
+    if (!any && taps.front()->poll(std::chrono::milliseconds(20))) ++n, stop.took();
   }
   order.flush();
   long left = 0, dropped = 0, lost = 0, rejected = 0;

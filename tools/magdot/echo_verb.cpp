@@ -46,20 +46,15 @@ std::string gap_counts(const dds::SequenceGaps& g) {
 template <typename PubSub, typename Write, typename Done>
 long take(const EchoOpts& o, Write write, Done done) {
   dds::Node node("magdot-echo", dds::domain_from_env(o.domain));
-  const bool latched = o.topic == dds::kCalibrationTopic || o.topic == dds::kStatusTopic;
-  dds::Reader<PubSub> reader(node, o.topic, latched ? dds::Durability::kLatched : dds::Durability::kStream);
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
+  dds::Reader<PubSub> reader(node, o.topic, echo_durability(o.topic));
+  EchoStop stop(o);
   long n = 0;
-  while (!dds::stop_requested() && (o.count == 0 || n < o.count)) {
-    const auto now = std::chrono::steady_clock::now();
-    if (o.timeout_s > 0 && now - start > std::chrono::duration<double>(o.timeout_s)) break;
-    if (o.idle_s > 0 && n > 0 && now - last > std::chrono::duration<double>(o.idle_s)) break;
+  while (!stop.reached(n)) {
     auto s = reader.pop(std::chrono::milliseconds(50));
     if (!s) continue;
     write(*s);
     ++n;
-    last = std::chrono::steady_clock::now();
+    stop.took();
   }
   // Nothing taken from the middleware goes unsaid: what a stop left queued,
   // what overflowed the queue, what the middleware lost or rejected.

@@ -26,7 +26,7 @@ void run_export(const ExportOpts& o) {
   const Rig rig = load_rig(o.rig);
   const Body body = build_body(rig, default_geometry(rig));
   const std::string name = !o.name.empty() ? o.name : std::filesystem::path(o.rig).stem().string();
-  std::string text;
+  std::string text, summary;
   if (o.format == "urdf") {
     if (!o.input.empty()) fail("", 0, "--input", "not taken by --format urdf (the model alone)");
     text = ros2::urdf(ros2::robot_model(rig, body, name));
@@ -39,13 +39,14 @@ void run_export(const ExportOpts& o) {
       std::fprintf(stderr, "magdot export: %ld joint values held from the joint's previous row\n", m.held_values);
     text = o.format == "bvh" ? exporting::bvh(body, m, exporting::frame_time(m, o.input))
                              : exporting::mot(rig, body, m, name);
-    std::fprintf(stderr, "magdot export: %zu frames, %.3f s to %.3f s\n", m.frames.size(), m.frames.front().t_s,
-                 m.frames.back().t_s);
+    char b[96];
+    std::snprintf(b, sizeof b, ": %zu frames, %.3f s to %.3f s", m.frames.size(), m.frames.front().t_s, m.frames.back().t_s);
+    summary = b;
   }
   AtomicFile f(o.out);
   f.write(text);
   f.commit();
-  std::fprintf(stderr, "magdot export: wrote %s (%s)\n", o.out.c_str(), o.format.c_str());
+  std::fprintf(stderr, "magdot export: wrote %s (%s%s)\n", o.out.c_str(), o.format.c_str(), summary.c_str());
 }
 
 }  // namespace

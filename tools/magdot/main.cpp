@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   magdot::cli::add_security_verb(app);
   magdot::cli::add_record_verb(app);
   magdot::cli::add_export_verb(app);
+  magdot::cli::add_plot_verb(app);
+  magdot::cli::add_view_verb(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

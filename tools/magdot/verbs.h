@@ -16,5 +16,7 @@ void add_health_verb(CLI::App& app);
 void add_security_verb(CLI::App& app);
 void add_record_verb(CLI::App& app);
 void add_export_verb(CLI::App& app);
+void add_plot_verb(CLI::App& app);
+void add_view_verb(CLI::App& app);
 
 }  // namespace magdot::cli
