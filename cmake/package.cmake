@@ -46,14 +46,17 @@ set(CPACK_INSTALL_DEFAULT_DIRECTORY_PERMISSIONS
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME magdot)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SHLIBDEPS ON)
+# `magdot plot` runs gnuplot; the URDF is checked with check_urdf.
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_RECOMMENDS "gnuplot-nox")
+set(CPACK_DEBIAN_RUNTIME_PACKAGE_SUGGESTS "liburdfdom-tools")
 set(CPACK_COMPONENT_RUNTIME_DESCRIPTION
     "drift-free joint-angle tracking with magnets
 MagDot tracks the angles of body joints from two small units on either
 side of each joint, each with ten magnetometers and one magnet. This
 package holds the four DDS services (acquisition, calibration, tracking,
-body model), the magdot command-line tool (simulate, calibrate, replay,
-eval, crlb, echo), and the rigs, scenarios and deployment profiles they
-read.")
+body model) and the ROS 2 bridge, the magdot command-line tool (simulate,
+calibrate, replay, eval, crlb, echo, export, plot, view), the viewer's
+page, and the rigs, scenarios and deployment profiles they read.")
 
 set(CPACK_DEBIAN_DEV_PACKAGE_NAME magdot-dev)
 set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
