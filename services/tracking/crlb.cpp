@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "common/physics/multipole_field.h"
 #include "tracking/joint_model.h"
@@ -42,15 +43,13 @@ void predict(const Unit& u1, const Unit& u2, const Pose& p, Eigen::VectorXd& b,
   }
 }
 
-}  // namespace
-
-AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, const Pose& truth,
-                            const SensorModel& model) {
+// The Fisher information about the twelve parameters at the truth. Noise
+// per reading: σ grows with the whole field at the sensor, the unit's own
+// magnet included (SPEC §1); clipped axes carry no information.
+Eigen::Matrix<double, kParams, kParams> fisher(const Unit& u1, const Unit& u2, const Pose& truth, const SensorModel& model) {
   Eigen::VectorXd b0;
   Eigen::Matrix<double, Eigen::Dynamic, kParams> J;
   predict(u1, u2, truth, b0, J);
-  // Noise per reading: σ grows with the whole field at the sensor, the unit's
-  // own magnet included (SPEC §1); clipped axes carry no information.
   Eigen::VectorXd weight(b0.size());
   size_t row = 0;
   for (const auto* u : {&u1, &u2}) {
@@ -64,6 +63,40 @@ AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, 
       row += 3;
     }
   }
+  return J.transpose() * weight.asDiagonal() * J;
+}
+
+// F is symmetric positive semi-definite: LDLT, and a vanishing pivot means
+// a direction the readings do not see (false).
+template <typename Matrix>
+bool invert(const Matrix& F, Matrix& Finv) {
+  const Eigen::LDLT<Matrix> ldlt(F);
+  const auto d = ldlt.vectorD();
+  if (ldlt.info() != Eigen::Success || d.minCoeff() <= 1e-12 * d.maxCoeff()) return false;
+  Finv = ldlt.solve(Matrix::Identity(F.rows(), F.cols()));
+  return true;
+}
+
+AngleBound unobservable() {
+  AngleBound out;
+  out.observable = false;
+  out.sigma_theta_deg = out.sigma_phi_deg = std::numeric_limits<double>::infinity();
+  return out;
+}
+
+// The twelve parameters (perturbed()'s) of `p` about `truth`.
+Params parameters_of(const Pose& truth, const Pose& p) {
+  Params x = Params::Zero();
+  const Eigen::AngleAxisd aa(truth.R.transpose() * p.R);
+  x.segment<3>(0) = aa.angle() * aa.axis();
+  x.segment<3>(3) = p.t - truth.t;
+  return x;
+}
+
+}  // namespace
+
+AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, const Pose& truth,
+                            const SensorModel& model) {
   // The angles depend on the rotation alone: their gradient by central
   // differences of the SPEC §2 definitions.
   Eigen::Matrix<double, 2, kParams> G = Eigen::Matrix<double, 2, kParams>::Zero();
@@ -76,22 +109,46 @@ AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, 
     G(0, k) = wrap_deg(ap.theta_deg - am.theta_deg) / (2 * kStep);
     G(1, k) = wrap_deg(ap.phi_deg - am.phi_deg) / (2 * kStep);
   }
-  const Eigen::Matrix<double, kParams, kParams> F = J.transpose() * weight.asDiagonal() * J;
-  // F is symmetric positive semi-definite: LDLT, and a vanishing pivot means
-  // a direction the readings do not see.
-  const Eigen::LDLT<Eigen::Matrix<double, kParams, kParams>> ldlt(F);
-  AngleBound out;
-  const auto d = ldlt.vectorD();
-  if (ldlt.info() != Eigen::Success || d.minCoeff() <= 1e-12 * d.maxCoeff()) {
-    out.observable = false;
-    out.sigma_theta_deg = out.sigma_phi_deg = std::numeric_limits<double>::infinity();
-    return out;
-  }
-  const Eigen::Matrix<double, kParams, kParams> Finv = ldlt.solve(Eigen::Matrix<double, kParams, kParams>::Identity());
+  Eigen::Matrix<double, kParams, kParams> Finv;
+  if (!invert(Eigen::Matrix<double, kParams, kParams>(fisher(u1, u2, truth, model)), Finv)) return unobservable();
   const Eigen::Matrix2d C = G * Finv * G.transpose();
+  AngleBound out;
   out.covariance = Finv;
   out.sigma_theta_deg = std::sqrt(std::max(0.0, C(0, 0)));
   out.sigma_phi_deg = joint.dof == 2 ? std::sqrt(std::max(0.0, C(1, 1))) : 0.0;
+  return out;
+}
+
+AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, const Pose& truth,
+                            const SensorModel& model, BoundModel m, const JointTruth& jt) {
+  if (m == BoundModel::kFree) return joint_angle_crlb(u1, u2, joint, truth, model);
+  if (!jt.geometry) throw std::invalid_argument("a joint model's bound needs the joint's geometry");
+  // The model's parameters: the angles (rad), then a background per unit
+  // (kJoint) or the one field in S1 (kJointField). M maps them to the
+  // twelve: the pose moves along the kinematics, b2 = R12ᵀ b1.
+  const int dof = joint.dof, k = dof + (m == BoundModel::kJoint ? 6 : 3);
+  Eigen::Matrix<double, kParams, Eigen::Dynamic> M = Eigen::Matrix<double, kParams, Eigen::Dynamic>::Zero(kParams, k);
+  constexpr double kStep = 1e-6;  // rad
+  for (int a = 0; a < dof; ++a) {
+    Angles plus = jt.angles, minus = jt.angles;
+    (a == 0 ? plus.theta_deg : plus.phi_deg) += rad2deg(kStep);
+    (a == 0 ? minus.theta_deg : minus.phi_deg) -= rad2deg(kStep);
+    const Pose pp = jt.geometry->relative_pose(plus), pm = jt.geometry->relative_pose(minus);
+    M.col(a) = (parameters_of(truth, pp) - parameters_of(truth, pm)) / (2 * kStep);
+    if (m == BoundModel::kJointField)
+      M.col(a).segment<3>(9) = (pp.R.transpose() - pm.R.transpose()) * jt.uniform_s1_uT / (2 * kStep);
+  }
+  M.block<3, 3>(6, dof).setIdentity();
+  if (m == BoundModel::kJoint)
+    M.block<3, 3>(9, dof + 3).setIdentity();
+  else
+    M.block<3, 3>(9, dof) = truth.R.transpose();
+  Eigen::MatrixXd Finv;
+  if (!invert(Eigen::MatrixXd(M.transpose() * fisher(u1, u2, truth, model) * M), Finv)) return unobservable();
+  AngleBound out;
+  out.covariance = M * Finv * M.transpose();
+  out.sigma_theta_deg = rad2deg(std::sqrt(std::max(0.0, Finv(0, 0))));
+  out.sigma_phi_deg = dof == 2 ? rad2deg(std::sqrt(std::max(0.0, Finv(1, 1)))) : 0.0;
   return out;
 }
 

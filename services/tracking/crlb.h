@@ -4,6 +4,7 @@
 // and a uniform background field in each unit, the magnets known (dipole and
 // octupole of the rig's cylinders), under the noise model of SPEC §1. No unbiased estimator does better.
 #include "common/geometry.h"
+#include "common/kinematics.h"
 #include "common/joint_angles.h"
 #include "common/rig.h"
 #include "common/sensor_model.h"
@@ -22,5 +23,25 @@ struct AngleBound {
 // `s2_in_s1` is the true pose of the distal unit in the proximal unit's frame.
 AngleBound joint_angle_crlb(const Unit& proximal, const Unit& distal, const Joint& joint,
                             const Pose& s2_in_s1, const SensorModel& model);
+
+// What an estimator knows of the joint, and so the bound it can reach:
+// kFree the per-frame solve above (a free relative pose, a background per
+// unit: 12 parameters); kJoint the joint's kinematics (JointGeometry: the
+// pose a function of the angles alone) and a background per unit;
+// kJointField the kinematics and one uniform field, seen in S1 and turned
+// by R12 into S2 (b2 = R12ᵀ b1), so the field's direction is one more
+// measure of the angles.
+enum class BoundModel { kFree, kJoint, kJointField };
+
+struct JointTruth {
+  const JointGeometry* geometry = nullptr;  // kJoint, kJointField
+  Angles angles;                            // the bone's angles
+  Eigen::Vector3d uniform_s1_uT = Eigen::Vector3d::Zero();  // kJointField: the field in S1
+};
+
+// The bound of `m`; for kFree the same as above. The covariance is that of
+// the model's own parameters (angles in rad, then the backgrounds in µT).
+AngleBound joint_angle_crlb(const Unit& proximal, const Unit& distal, const Joint& joint, const Pose& s2_in_s1,
+                            const SensorModel& model, BoundModel m, const JointTruth& truth);
 
 }  // namespace magdot::tracking

@@ -1,5 +1,6 @@
-// magdot crlb --rig RIG --scenario S [--out FILE]: the Cramér-Rao bound of
-// every joint's angles along a scenario.
+// magdot crlb --rig RIG --scenario S [--model M] [--out FILE]: the
+// Cramér-Rao bound of every joint's angles along a scenario, for what the
+// estimator knows of the joint (tracking/crlb.h).
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -35,17 +36,24 @@ class BoundSink : public sim::SimulationSink {
 
 void add_crlb_verb(CLI::App& app) {
   struct Opts {
-    std::string rig, scenario, out;
+    std::string rig, scenario, out, model = "free";
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("crlb", "Cramer-Rao lower bound of every joint's angles along a scenario");
   cmd->add_option("--rig", o->rig, "Rig YAML file")->required();
   cmd->add_option("--scenario", o->scenario, "Scenario YAML file")->required();
   cmd->add_option("--out", o->out, "Write the bound per frame: t_s,joint,sigma_theta_deg,sigma_phi_deg");
+  cmd->add_option("--model", o->model,
+                  "free: a free relative pose and a background per unit (the per-frame solve, default); "
+                  "joint: the joint's kinematics known; joint+field: also one uniform field for both units")
+      ->check(CLI::IsMember({"free", "joint", "joint+field"}));
   cmd->callback([o] {
     const Rig rig = load_rig(o->rig);
     sim::Scenario sc = sim::load_scenario(o->scenario, rig);
     const SensorModel model;
+    const tracking::BoundModel bound_model = o->model == "free"    ? tracking::BoundModel::kFree
+                                             : o->model == "joint" ? tracking::BoundModel::kJoint
+                                                                   : tracking::BoundModel::kJointField;
     std::unique_ptr<CsvWriter> out;
     if (!o->out.empty())
       out = std::make_unique<CsvWriter>(o->out, std::vector<std::string>{"t_s", "joint", "sigma_theta_deg", "sigma_phi_deg"});
@@ -54,8 +62,8 @@ void add_crlb_verb(CLI::App& app) {
     // grow with the scenario's length.
     BoundSink sink([&](const sim::TruthRelative& r) {
       const Joint& j = *rig.find_joint(r.joint);
-      const auto b = tracking::joint_angle_crlb(*rig.find_unit(j.proximal), *rig.find_unit(j.distal), j,
-                                                r.s2_in_s1, model);
+      const auto b = tracking::joint_angle_crlb(*rig.find_unit(j.proximal), *rig.find_unit(j.distal), j, r.s2_in_s1,
+                                                model, bound_model, {&sc.geometry.at(j.id), r.angles, r.uniform_s1_uT});
       Summary& s = sums[j.id];
       if (!b.observable) {
         ++s.unobservable;

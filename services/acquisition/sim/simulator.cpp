@@ -177,7 +177,8 @@ void Simulator::run_session(SimulationSink& sink) {
       if (!dropped[p]) {
         const Angles a = joint_angles(j, bone.R);
         sink.angles({frames[p].t_s, j.id, j.dof, a.theta_deg, a.phi_deg});
-        sink.relative({frames[p].t_s, j.id, poses[p].inverse() * poses[d]});
+        sink.relative({frames[p].t_s, j.id, poses[p].inverse() * poses[d], states.at(j.id),
+                       poses[p].R.transpose() * uniform_world});
       }
       for (auto [obs, tgt] : {std::pair{p, d}, std::pair{d, p}}) {
         if (dropped[obs]) continue;

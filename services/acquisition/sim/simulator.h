@@ -37,6 +37,8 @@ struct TruthRelative {
   double t_s;
   std::string joint;
   Pose s2_in_s1;
+  Angles angles;                   // the bone's angles (s2_in_s1 adds the skin's turn)
+  Eigen::Vector3d uniform_s1_uT;   // the uniform field (Earth, steps) in the proximal unit
 };
 
 class SimulationSink {

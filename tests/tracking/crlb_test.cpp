@@ -1,0 +1,134 @@
+// The Cramér-Rao bound of the joint models (tracking/crlb.h): the free
+// per-frame model as before, the joint's kinematics and the shared field
+// lowering it, and the joint model's bound against one computed here
+// independently, from the readings differentiated in the angle itself.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "common/kinematics.h"
+#include "common/physics/multipole_field.h"
+#include "common/rig.h"
+#include "support/test_support.h"
+#include "tracking/crlb.h"
+#include "tracking/joint_model.h"
+
+namespace magdot::tracking {
+namespace {
+
+const Eigen::Vector3d kEarthInS1(20.0, 5.0, -45.0);
+
+// Both units' partner-magnet readings for the hinge at θ, plus a background
+// per unit or the one field in S1 turned into S2 (the models' predictions).
+Eigen::VectorXd readings(const Rig& rig, const JointGeometry& g, double theta_deg, const Eigen::Vector3d& b1,
+                         const Eigen::Vector3d& b2, bool shared) {
+  const Joint& j = rig.joints[0];
+  const Unit& u1 = *rig.find_unit(j.proximal);
+  const Unit& u2 = *rig.find_unit(j.distal);
+  const Pose p = g.relative_pose({theta_deg, 0});
+  Eigen::VectorXd b(3 * (u1.sensors_mm.size() + u2.sensors_mm.size()));
+  size_t row = 0;
+  for (const Unit* u : {&u1, &u2}) {
+    const bool prox = u == &u1;
+    const Magnet& partner = prox ? u2.magnet : u1.magnet;
+    const Eigen::Vector3d bg = prox ? b1 : shared ? Eigen::Vector3d(p.R.transpose() * b1) : b2;
+    for (const auto& s : u->sensors_mm) {
+      b.segment<3>(row) = joint_model_field(partner, partner.octupole_mm2(), prox, p, s, nullptr, nullptr) + bg;
+      row += 3;
+    }
+  }
+  return b;
+}
+
+// σθ of the hinge from the Fisher information of those readings in θ and
+// the backgrounds, all by central differences; the noise as SPEC §1.
+double hinge_bound_by_differences(const Rig& rig, const JointGeometry& g, double theta_deg, bool shared) {
+  const Joint& j = rig.joints[0];
+  const Unit& u1 = *rig.find_unit(j.proximal);
+  const Unit& u2 = *rig.find_unit(j.distal);
+  const SensorModel model;
+  const Eigen::Vector3d b1 = kEarthInS1, b2 = g.relative_pose({theta_deg, 0}).R.transpose() * kEarthInS1;
+  const int k = shared ? 4 : 7;
+  const double h = 1e-4;  // degrees and µT
+  auto at = [&](int col, double d) {
+    double th = theta_deg;
+    Eigen::Vector3d x1 = b1, x2 = b2;
+    if (col == 0) th += d;
+    else if (col <= 3) x1[col - 1] += d;
+    else x2[col - 4] += d;
+    return readings(rig, g, th, x1, x2, shared);
+  };
+  const Eigen::VectorXd b0 = readings(rig, g, theta_deg, b1, b2, shared);
+  Eigen::MatrixXd J(b0.size(), k);
+  for (int c = 0; c < k; ++c) J.col(c) = (at(c, h) - at(c, -h)) / (2 * h);
+  J.col(0) *= rad2deg(1.0);  // per rad
+  Eigen::VectorXd w(b0.size());
+  size_t row = 0;
+  const Pose p = g.relative_pose({theta_deg, 0});
+  for (const Unit* u : {&u1, &u2}) {
+    const bool prox = u == &u1;
+    const Magnet& partner = prox ? u2.magnet : u1.magnet;
+    for (const auto& s : u->sensors_mm) {
+      const Eigen::Vector3d total = joint_model_field(partner, partner.octupole_mm2(), prox, p, s, nullptr, nullptr) +
+                                    physics::MultipoleField::field(u->magnet.position_mm, u->magnet.moment(), s,
+                                                                   u->magnet.octupole_mm2());
+      const double sigma = model.sigma_uT(total.norm());
+      for (int a = 0; a < 3; ++a) w[row + a] = model.axis_clipped(total, a) ? 0.0 : 1.0 / (sigma * sigma);
+      row += 3;
+    }
+  }
+  const Eigen::MatrixXd F = J.transpose() * w.asDiagonal() * J;
+  return rad2deg(std::sqrt(F.inverse()(0, 0)));
+}
+
+TEST(Crlb, TheJointModelsBoundsFallBelowTheFreeOneAndMatchTheirOwnDerivation) {
+  const Rig rig = load_rig(test::source_path("config/rigs/elbow.yaml"));
+  const Joint& j = rig.joints[0];
+  const Unit& u1 = *rig.find_unit(j.proximal);
+  const Unit& u2 = *rig.find_unit(j.distal);
+  const JointGeometry g = default_geometry(rig).at(j.id);
+  const SensorModel model;
+  double s2[3] = {0, 0, 0};
+  int n = 0;
+  for (double theta = 0; theta <= 120; theta += 10, ++n) {
+    const Pose truth = g.relative_pose({theta, 0});
+    const JointTruth jt{&g, {theta, 0}, kEarthInS1};
+    const AngleBound free = joint_angle_crlb(u1, u2, j, truth, model);
+    const AngleBound same = joint_angle_crlb(u1, u2, j, truth, model, BoundModel::kFree, jt);
+    const AngleBound joint = joint_angle_crlb(u1, u2, j, truth, model, BoundModel::kJoint, jt);
+    const AngleBound field = joint_angle_crlb(u1, u2, j, truth, model, BoundModel::kJointField, jt);
+    ASSERT_TRUE(free.observable && joint.observable && field.observable) << theta;
+    EXPECT_EQ(same.sigma_theta_deg, free.sigma_theta_deg);
+    EXPECT_LT(joint.sigma_theta_deg, free.sigma_theta_deg) << theta;
+    EXPECT_LT(field.sigma_theta_deg, joint.sigma_theta_deg) << theta;
+    EXPECT_NEAR(joint.sigma_theta_deg, hinge_bound_by_differences(rig, g, theta, false), 1e-3 * joint.sigma_theta_deg) << theta;
+    EXPECT_NEAR(field.sigma_theta_deg, hinge_bound_by_differences(rig, g, theta, true), 1e-3 * field.sigma_theta_deg) << theta;
+    s2[0] += free.sigma_theta_deg * free.sigma_theta_deg;
+    s2[1] += joint.sigma_theta_deg * joint.sigma_theta_deg;
+    s2[2] += field.sigma_theta_deg * field.sigma_theta_deg;
+  }
+  std::printf("crlb of the canonical elbow over 0-120 deg, RMS: free %.3f, joint %.3f, joint+field %.3f deg\n",
+              std::sqrt(s2[0] / n), std::sqrt(s2[1] / n), std::sqrt(s2[2] / n));
+}
+
+TEST(Crlb, ABallJointsModelsLowerBothAngles) {
+  const Rig rig = load_rig(test::source_path("config/rigs/shoulder.yaml"));
+  const Joint& j = rig.joints[0];
+  const JointGeometry g = default_geometry(rig).at(j.id);
+  for (const Angles a : {Angles{20, 30}, Angles{45, -60}, Angles{70, 120}}) {
+    const Pose truth = g.relative_pose(a);
+    const JointTruth jt{&g, a, kEarthInS1};
+    const AngleBound free = joint_angle_crlb(*rig.find_unit(j.proximal), *rig.find_unit(j.distal), j, truth, {});
+    const AngleBound joint = joint_angle_crlb(*rig.find_unit(j.proximal), *rig.find_unit(j.distal), j, truth, {},
+                                              BoundModel::kJoint, jt);
+    const AngleBound field = joint_angle_crlb(*rig.find_unit(j.proximal), *rig.find_unit(j.distal), j, truth, {},
+                                              BoundModel::kJointField, jt);
+    EXPECT_LT(joint.sigma_theta_deg, free.sigma_theta_deg) << a.theta_deg;
+    EXPECT_LT(joint.sigma_phi_deg, free.sigma_phi_deg) << a.theta_deg;
+    EXPECT_LE(field.sigma_theta_deg, joint.sigma_theta_deg) << a.theta_deg;
+    EXPECT_LE(field.sigma_phi_deg, joint.sigma_phi_deg) << a.theta_deg;
+  }
+}
+
+}  // namespace
+}  // namespace magdot::tracking
