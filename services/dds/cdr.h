@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 namespace magdot::dds {
@@ -19,7 +20,9 @@ std::string to_cdr(const typename PubSub::type& sample) {
   return std::string(reinterpret_cast<const char*>(p.data), p.length);
 }
 
-// nullopt when the bytes are no such sample (too short, a bad header).
+// nullopt when the bytes are no such sample: too short, a bad header, or a
+// value its type cannot hold (a bool of 2: fastcdr throws for that, and the
+// generated code catches only a short buffer).
 template <typename PubSub>
 std::optional<typename PubSub::type> from_cdr(const std::string& bytes) {
   PubSub t;
@@ -27,7 +30,11 @@ std::optional<typename PubSub::type> from_cdr(const std::string& bytes) {
   std::memcpy(p.data, bytes.data(), bytes.size());
   p.length = static_cast<uint32_t>(bytes.size());
   typename PubSub::type sample;
-  if (!t.deserialize(&p, &sample)) return std::nullopt;
+  try {
+    if (!t.deserialize(&p, &sample)) return std::nullopt;
+  } catch (const eprosima::fastcdr::exception::Exception&) {
+    return std::nullopt;
+  }
   return sample;
 }
 

@@ -97,14 +97,9 @@ double rotation_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 }
 
 TEST(Export, ARecordedSkeletonAsBvhAndMotGivesItsRotations) {
-  const std::string out = scratch_dir("export_body");
-  const std::string d = std::to_string(90 + ::getpid() % 30);
-  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
-  ::setenv("MAGDOT_OUT", out.c_str(), 1);
-  ::setenv("MAGDOT_SPEED", "0", 1);
-  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
-  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
-  const std::string dir = out + "/live_body_demo", skeleton = dir + "/skeleton.csv";
+  const DemoRun demo = live_body_demo("export_body", 90 + ::getpid() % 30, {{"MAGDOT_SPEED", "0"}});
+  ASSERT_EQ(demo.run.exit_code, 0) << demo.run.out << demo.run.err;
+  const std::string out = scratch_dir("export_files"), dir = demo.dir, skeleton = dir + "/skeleton.csv";
   const std::string rig = source_path("config/rigs/body.yaml");
 
   // BVH, through three.js: every joint's rotation within 0.01°.

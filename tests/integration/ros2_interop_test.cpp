@@ -181,21 +181,16 @@ TEST(Ros2, TheLiveBodyOnRos2TopicsGivesTheRecordedSkeleton) {
   std::filesystem::create_directories(peer_dir);
   ::setenv("CYCLONEDDS_URI", kCycloneLoopback, 1);
   ASSERT_NE(std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE"), nullptr) << "run by ctest, with the loopback profile";
-  const std::string d = std::to_string(60 + ::getpid() % 30);
-  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
-  ::setenv("MAGDOT_OUT", out.c_str(), 1);
-  ::setenv("MAGDOT_ROS2", "1", 1);
-  ::setenv("MAGDOT_ROS2_READERS", "1", 1);
+  const int domain = 60 + ::getpid() % 30;
+  ::setenv("MAGDOT_DOMAIN", std::to_string(domain).c_str(), 1);
   Process peer(MAGDOT_CYCLONE_ROS2_PEER, {peer_dir, "5", "300"});
-  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
-  ::unsetenv("MAGDOT_ROS2");
-  ::unsetenv("MAGDOT_ROS2_READERS");
-  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
+  const DemoRun demo = live_body_demo("ros2_body_demo", domain, {{"MAGDOT_ROS2", "1"}, {"MAGDOT_ROS2_READERS", "1"}});
+  ASSERT_EQ(demo.run.exit_code, 0) << demo.run.out << demo.run.err;
   const RunResult p = peer.finish(false, 60);
   ASSERT_EQ(p.exit_code, 0) << p.err;
   std::cerr << p.err;
 
-  expect_ros2_of_the_skeleton("ros2", peer_dir, out + "/live_body_demo", out);
+  expect_ros2_of_the_skeleton("ros2", peer_dir, demo.dir, out);
 }
 
 // Raw recording rows by (t_s text, unit, sensor): bx, by, bz, temp.
@@ -207,17 +202,11 @@ std::map<std::tuple<std::string, std::string, std::string>, std::array<double, 4
 }
 
 TEST(Mcap, TheLiveBodyAsMcapReadsBackInFoxglovesReaders) {
-  const std::string out = scratch_dir("mcap_body"), dec = out + "/decoded";
+  const DemoRun demo = live_body_demo("mcap_body", 30 + ::getpid() % 30, {{"MAGDOT_SPEED", "0"}, {"MAGDOT_MCAP", "1"}});
+  ASSERT_EQ(demo.run.exit_code, 0) << demo.run.out << demo.run.err;
+  const std::string out = scratch_dir("mcap_body_check"), dec = out + "/decoded";
   std::filesystem::create_directories(dec);
-  const std::string d = std::to_string(30 + ::getpid() % 30);
-  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
-  ::setenv("MAGDOT_OUT", out.c_str(), 1);
-  ::setenv("MAGDOT_SPEED", "0", 1);
-  ::setenv("MAGDOT_MCAP", "1", 1);
-  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
-  ::unsetenv("MAGDOT_MCAP");
-  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
-  const std::string dir = out + "/live_body_demo", mcap = dir + "/live.mcap";
+  const std::string dir = demo.dir, mcap = dir + "/live.mcap";
   ASSERT_TRUE(std::filesystem::exists(source_path("tests/js/node_modules/@mcap/core")))
       << "no tests/js/node_modules: run scripts/bootstrap.sh deps";
   const RunResult check = sh("node " + source_path("tests/js/check_mcap.mjs") + " " + mcap + " " + dec);

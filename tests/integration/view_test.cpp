@@ -84,26 +84,24 @@ std::string url_of(Process& view) {
 bool is_png(const std::string& path) { return fs::exists(path) && read_file(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
 
 TEST(View, TheLiveBodyInTheBrowserIsTheRecordedSkeleton) {
-  const std::string out = scratch_dir("view_live"), shots = build_dir() + "/view";
+  const std::string shots = build_dir() + "/view";
   fs::create_directories(shots);
-  const std::string d = std::to_string(120 + ::getpid() % 30);
-  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
-  ::setenv("MAGDOT_OUT", out.c_str(), 1);
-  ::setenv("MAGDOT_EXTRA_READERS", "1", 1);  // the viewer reads the angles and the skeleton
+  const int domain = 120 + ::getpid() % 30;
+  ::setenv("MAGDOT_DOMAIN", std::to_string(domain).c_str(), 1);
   const std::string rig = source_path("config/rigs/body.yaml");
   Process view(MAGDOT_BIN, {"view", "--rig", rig, "--port", "0"});
   const std::string url = url_of(view);
   Process page("/usr/bin/env", {"node", node("check_view.mjs"), url, "live", shots, "4", "240"});
   ASSERT_TRUE(page.wait_for_output("ready", 90)) << page.output();
-  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
-  ::unsetenv("MAGDOT_EXTRA_READERS");
-  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
+  // The viewer reads the angles and the skeleton: the services wait for it too.
+  const DemoRun demo = live_body_demo("view_live", domain, {{"MAGDOT_EXTRA_READERS", "1"}});
+  ASSERT_EQ(demo.run.exit_code, 0) << demo.run.out << demo.run.err;
   const RunResult p = page.finish(false, 120);
   std::printf("%s", p.out.c_str());
   EXPECT_EQ(p.exit_code, 0) << p.out << p.err;
   const RunResult v = view.finish(true, 30);
   EXPECT_EQ(v.exit_code, 0) << v.err;
-  EXPECT_GT(expect_drawn_as_recorded(shots + "/snapshots.csv", out + "/live_body_demo/skeleton.csv"), 20u);
+  EXPECT_GT(expect_drawn_as_recorded(shots + "/snapshots.csv", demo.dir + "/skeleton.csv"), 20u);
   const std::string services = read_file(shots + "/services.txt");
   for (const char* s : {"acquisition", "calibration", "tracking", "body_model"})
     EXPECT_NE(services.find(s), std::string::npos) << s << " not in the status panel: " << services;
@@ -111,17 +109,11 @@ TEST(View, TheLiveBodyInTheBrowserIsTheRecordedSkeleton) {
 }
 
 TEST(View, ARecordedSkeletonPlaysBackAsRecorded) {
-  const std::string out = scratch_dir("view_playback"), shots = build_dir() + "/view";
+  const std::string shots = build_dir() + "/view";
   fs::create_directories(shots);
-  const std::string d = std::to_string(150 + ::getpid() % 30);
-  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
-  ::setenv("MAGDOT_OUT", out.c_str(), 1);
-  ::setenv("MAGDOT_SPEED", "0", 1);
-  ::setenv("MAGDOT_MCAP", "1", 1);
-  const RunResult demo = Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300);
-  ::unsetenv("MAGDOT_MCAP");
-  ASSERT_EQ(demo.exit_code, 0) << demo.out << demo.err;
-  const std::string dir = out + "/live_body_demo", rig = source_path("config/rigs/body.yaml");
+  const DemoRun demo = live_body_demo("view_playback", 150 + ::getpid() % 30, {{"MAGDOT_SPEED", "0"}, {"MAGDOT_MCAP", "1"}});
+  ASSERT_EQ(demo.run.exit_code, 0) << demo.run.out << demo.run.err;
+  const std::string dir = demo.dir, rig = source_path("config/rigs/body.yaml");
   // The recorder's CSV and the MCAP file's skeleton channel alike.
   for (const std::string& file : {dir + "/skeleton.csv", dir + "/live.mcap"}) {
     Process view(MAGDOT_BIN, {"view", "--rig", rig, "--port", "0", "--playback", file});

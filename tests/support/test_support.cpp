@@ -197,6 +197,18 @@ CalibratedSession elbow_sweep(const std::string& name, int seed, double period_s
   return simulate_and_calibrate(name, "config/rigs/elbow.yaml", y.str());
 }
 
+DemoRun live_body_demo(const std::string& name, int domain, const std::vector<std::pair<std::string, std::string>>& env) {
+  const std::string out = scratch_dir(name);
+  const std::string d = std::to_string(domain);
+  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
+  ::setenv("MAGDOT_OUT", out.c_str(), 1);
+  for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
+  DemoRun r{Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300),
+            out + "/live_body_demo"};
+  for (const auto& [k, v] : env) ::unsetenv(k.c_str());
+  return r;
+}
+
 RunResult sh(const std::string& command, int deadline_s) {
   return Process("/bin/sh", {"-c", command}).finish(false, deadline_s);
 }

@@ -90,6 +90,15 @@ class Process {
   RunResult result_;
 };
 
+// The live body demo (scripts/live_demo.sh) of this build into a scratch
+// directory `name`, on DDS domain `domain`, with the environment `env`
+// (MAGDOT_SPEED, MAGDOT_MCAP, …: docs in the script) for its run only.
+struct DemoRun {
+  RunResult run;
+  std::string dir;  // …/live_body_demo: the recorders' files, session.csv, cal.yaml
+};
+DemoRun live_body_demo(const std::string& name, int domain, const std::vector<std::pair<std::string, std::string>>& env);
+
 // `command` run by /bin/sh, stopped after `deadline_s`.
 RunResult sh(const std::string& command, int deadline_s = 900);
 // The build tree these tests belong to (build/, of build/bin/magdot).

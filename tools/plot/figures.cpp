@@ -84,11 +84,8 @@ const char* kAngleLabel[2] = {"θ", "φ"};
 
 // Fig. 8: the estimate, its ±σ band, the truth, the flagged frames.
 Figure trace(const std::string& joint, const std::vector<Row>& rows, int a) {
-  Figure f;
-  f.name = joint + "_" + kAngleName[a];
-  f.title = joint + ": " + kAngleLabel[a] + " over time";
-  f.xlabel = "t (s)";
-  f.ylabel = std::string(kAngleLabel[a]) + " (deg)";
+  Figure f(joint + "_" + kAngleName[a], joint + ": " + kAngleLabel[a] + " over time", "t (s)",
+           std::string(kAngleLabel[a]) + " (deg)");
   std::string est, truth, flagged, restarted;
   bool any_truth = false, any_sigma = false;
   for (const Row& r : rows) {
@@ -115,11 +112,7 @@ Figure trace(const std::string& joint, const std::vector<Row>& rows, int a) {
 
 // Fig. 9: the error against the true angle.
 Figure error_vs_angle(const std::string& joint, const std::vector<Row>& rows, int angles) {
-  Figure f;
-  f.name = joint + "_error_vs_angle";
-  f.title = joint + ": error against the true θ";
-  f.xlabel = "true θ (deg)";
-  f.ylabel = "error (deg)";
+  Figure f(joint + "_error_vs_angle", joint + ": error against the true θ", "true θ (deg)", "error (deg)");
   for (int a = 0; a < angles; ++a) {
     std::string d;
     for (const Row& r : rows)
@@ -131,11 +124,7 @@ Figure error_vs_angle(const std::string& joint, const std::vector<Row>& rows, in
 }
 
 Figure histogram(const std::string& joint, const std::vector<Row>& rows, int angles) {
-  Figure f;
-  f.name = joint + "_error_histogram";
-  f.title = joint + ": error histogram";
-  f.xlabel = "error (deg)";
-  f.ylabel = "frames";
+  Figure f(joint + "_error_histogram", joint + ": error histogram", "error (deg)", "frames");
   f.extra = "set style fill solid 0.5 border -1";
   for (int a = 0; a < angles; ++a) {
     std::vector<double> e;
@@ -185,11 +174,7 @@ std::vector<Window> windows(const std::vector<Row>& rows, double window_s, int a
 }
 
 Figure drift(const std::string& joint, const std::vector<Window>& w, int angles, double window_s) {
-  Figure f;
-  f.name = joint + "_error_windows";
-  f.title = joint + ": RMS error in " + num(window_s) + " s windows";
-  f.xlabel = "t (s)";
-  f.ylabel = "RMSE (deg)";
+  Figure f(joint + "_error_windows", joint + ": RMS error in " + num(window_s) + " s windows", "t (s)", "RMSE (deg)");
   f.extra = "set yrange [0:*]";
   std::string d;
   for (const Window& x : w) d += num(x.t) + " " + num(x.rmse[0]) + " " + num(x.rmse[1]) + "\n";
@@ -200,11 +185,7 @@ Figure drift(const std::string& joint, const std::vector<Window>& w, int angles,
 }
 
 Figure bound(const std::string& joint, const std::vector<Row>& rows, const std::vector<Window>& w, int angles) {
-  Figure f;
-  f.name = joint + "_bound";
-  f.title = joint + ": Cramér-Rao bound and the error reached";
-  f.xlabel = "t (s)";
-  f.ylabel = "deg";
+  Figure f(joint + "_bound", joint + ": Cramér-Rao bound and the error reached", "t (s)", "deg");
   f.extra = "set yrange [0:*]";
   std::string b, e;
   for (const Row& r : rows) b += num(r.t) + " " + num(r.bound[0]) + " " + num(r.bound[1]) + "\n";

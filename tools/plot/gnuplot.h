@@ -3,11 +3,14 @@
 // each figure's data written to files, one script, PNG (pngcairo) and SVG
 // written beside each other. Files appear whole (renamed into place).
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace magdot::plot {
 
 struct Figure {
+  Figure(std::string name_, std::string title_, std::string xlabel_, std::string ylabel_)
+      : name(std::move(name_)), title(std::move(title_)), xlabel(std::move(xlabel_)), ylabel(std::move(ylabel_)) {}
   std::string name;   // the files are DIR/name.png and DIR/name.svg
   std::string title, xlabel, ylabel;
   // Data blocks (whitespace-separated columns, one row per line), referred
