@@ -4,16 +4,18 @@
 
 namespace magdot {
 
+Eigen::Vector3d JointGeometry::centre() const {
+  return dof == 1 ? Eigen::Vector3d(-h_mm, D_mm / 2, 0) : Eigen::Vector3d(0, D_mm / 2, -h_mm);
+}
+
 Pose JointGeometry::relative_pose(const Angles& s) const {
   const Eigen::Vector3d rest_t(0, D_mm, 0);
   const Eigen::Matrix3d rest_R = rot_z(180.0);
+  const Eigen::Vector3d centre = this->centre();
   Eigen::Matrix3d move;
-  Eigen::Vector3d centre;
   if (dof == 1) {
-    centre = {-h_mm, D_mm / 2, 0};
     move = rot_z(s.theta_deg);
   } else {
-    centre = {0, D_mm / 2, -h_mm};
     if (limb_axis.isApprox(Eigen::Vector3d::UnitZ())) {
       move = rot_z(s.phi_deg) * rot_y(s.theta_deg) * rot_z(twist_deg);
     } else {

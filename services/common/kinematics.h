@@ -29,6 +29,9 @@ struct JointGeometry {
 
   // Pose of S2 in S1 for the bone's angles, before skin deformation.
   Pose relative_pose(const Angles& s) const;
+  // The point the joint turns about, in S1: the hinge axis's (−h, D/2, 0)
+  // or the ball's centre (0, D/2, −h).
+  Eigen::Vector3d centre() const;
 };
 
 // A body: segments in a tree, linked by joints (each with its own pair of

@@ -1,5 +1,6 @@
 #include "common/results_csv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -76,6 +77,42 @@ void AnglesCsvWriter::row(double t_s, const std::string& joint, int dof, double 
   put(chi2_per_dof, 3);
   put(field_mismatch_uT, 3);
   out_.end_row();
+}
+
+std::vector<SkeletonFrameRows> read_skeleton(const std::string& path, const std::vector<std::string>* segments) {
+  CsvReader in(path);
+  const size_t c_t = in.require("t_s"), c_body = in.require("body"), c_seg = in.require("segment");
+  const size_t c_x = in.require("x_mm"), c_y = in.require("y_mm"), c_z = in.require("z_mm");
+  const size_t c_qw = in.require("qw"), c_qx = in.require("qx"), c_qy = in.require("qy"), c_qz = in.require("qz");
+  std::vector<SkeletonFrameRows> frames;
+  std::string body;
+  auto complete = [&] {
+    if (!segments || frames.empty()) return;
+    const SkeletonFrameRows& f = frames.back();
+    for (const auto& s : *segments)
+      if (!f.segments.count(s))
+        fail(path, f.line, "segment", "the frame at t_s " + std::to_string(f.t_s) + " has no segment '" + s + "'");
+  };
+  while (in.next()) {
+    const double t = in.number(c_t);
+    const std::string b(in.field(c_body)), seg(in.field(c_seg));
+    if (body.empty()) body = b;
+    if (b != body) in.fail_field(c_body, "a second body '" + b + "' (the file holds '" + body + "')");
+    if (!frames.empty() && t < frames.back().t_s) in.fail_field(c_t, "time goes back");
+    if (frames.empty() || t != frames.back().t_s) {
+      complete();
+      frames.push_back({t, in.line(), {}});
+    }
+    if (segments && std::find(segments->begin(), segments->end(), seg) == segments->end())
+      in.fail_field(c_seg, "unknown segment '" + seg + "'");
+    if (frames.back().segments.count(seg)) in.fail_field(c_seg, "a second row of segment '" + seg + "' at the same t_s");
+    const Eigen::Quaterniond q(in.number(c_qw), in.number(c_qx), in.number(c_qy), in.number(c_qz));
+    if (std::abs(q.norm() - 1.0) > 1e-3) in.fail_field(c_qw, "the quaternion is not of unit length");
+    frames.back().segments[seg] = {q.normalized().toRotationMatrix(),
+                                   Eigen::Vector3d(in.number(c_x), in.number(c_y), in.number(c_z))};
+  }
+  complete();
+  return frames;
 }
 
 }  // namespace magdot

@@ -2,11 +2,13 @@
 // Readers for the result files of SPEC §4: joint angles (and ground truth
 // angles), and magnet poses.
 #include <Eigen/Core>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "common/csv.h"
+#include "common/geometry.h"
 
 namespace magdot {
 
@@ -41,5 +43,18 @@ struct PoseRow {
   long line;
 };
 std::vector<PoseRow> read_poses(const std::string& path);
+
+// A recorded skeleton (`magdot echo magdot/skeleton`:
+// t_s,body,segment,x_mm,y_mm,z_mm,qw,qx,qy,qz), frame by frame: the rows of
+// one t_s, each segment's pose. With `segments`, a row of another segment
+// is refused and every frame must hold them all. Throws Error naming file,
+// line and column: time going back, a second body, a segment twice in a
+// frame, a quaternion not of unit length, a segment missing.
+struct SkeletonFrameRows {
+  double t_s = 0.0;
+  long line = 0;  // the frame's first row
+  std::map<std::string, Pose> segments;
+};
+std::vector<SkeletonFrameRows> read_skeleton(const std::string& path, const std::vector<std::string>* segments = nullptr);
 
 }  // namespace magdot

@@ -60,6 +60,11 @@ std::string rig_name(const Rig& rig) {
   return std::filesystem::path(rig.source).stem().string().substr(0, limits::kMaxIdLength);
 }
 
+int64_t wall_clock_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
 int64_t to_stamp_ns(double t_s) { return std::llround(t_s * 1e9); }
 
 uint64_t new_session_id() {

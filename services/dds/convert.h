@@ -24,6 +24,8 @@ void check_rig_fits(const Rig& rig);
 std::string rig_name(const Rig& rig);
 
 int64_t to_stamp_ns(double t_s);
+// The wall clock now, in ns since the epoch (status stamps, MCAP log times).
+int64_t wall_clock_ns();
 double to_seconds(int64_t stamp_ns);
 
 // A fresh session id for a source's run: random and non-zero.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <fstream>
 
 #include "common/error.h"
 #include "dds/cdr.h"
@@ -50,10 +49,7 @@ double McapFrameSource::progress() const {
 }
 
 std::unique_ptr<FrameSource> open_frame_source(const std::string& path, const Rig& rig) {
-  char head[8] = {};
-  std::ifstream f(path, std::ios::binary);
-  f.read(head, sizeof head);
-  if (f.gcount() == 8 && std::memcmp(head, "\x89MCAP0\r\n", 8) == 0) return std::make_unique<McapFrameSource>(path, rig);
+  if (mcap::is_mcap(path)) return std::make_unique<McapFrameSource>(path, rig);
   return std::make_unique<RawRecordingReader>(path, &rig);
 }
 

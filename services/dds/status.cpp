@@ -66,8 +66,7 @@ void StatusReporter::publish(const Counters& c) {
   const double dt = std::chrono::duration<double>(now - last_).count();
   msg::Status s;
   s.service(service_);
-  s.stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-                 .count());
+  s.stamp_ns(wall_clock_ns());
   s.rate_hz(dt > 0 ? static_cast<double>(c.published - last_published_) / dt : 0.0);
   s.received(c.received);
   s.published(c.published);

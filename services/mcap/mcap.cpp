@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <cstring>
+#include <fstream>
 
 #include "common/error.h"
 
@@ -103,6 +104,13 @@ class Cursor {
 };
 
 }  // namespace
+
+bool is_mcap(const std::string& path) {
+  char head[kMagicSize] = {};
+  std::ifstream f(path, std::ios::binary);
+  f.read(head, kMagicSize);
+  return f.gcount() == static_cast<std::streamsize>(kMagicSize) && std::memcmp(head, kMagic, kMagicSize) == 0;
+}
 
 McapWriter::McapWriter(const std::string& path, const std::string& profile) : out_(path) {
   out_.write(std::string(kMagic, kMagicSize));

@@ -61,6 +61,9 @@ class McapWriter {
   bool closed_ = false;
 };
 
+// Whether the file starts with MCAP's magic (else, to MagDot, a CSV).
+bool is_mcap(const std::string& path);
+
 // Reads an MCAP file: every Schema, Channel and Message in file order to
 // the callbacks (a message after its channel, a channel after its schema).
 // Throws Error naming the file and byte offset of what breaks the

@@ -9,11 +9,6 @@ namespace {
 
 Pose translation(const Eigen::Vector3d& t) { return {Eigen::Matrix3d::Identity(), t}; }
 
-// The joint centre of kinematics.cpp's relative_pose, in the proximal unit.
-Eigen::Vector3d joint_centre(const JointGeometry& g) {
-  return g.dof == 1 ? Eigen::Vector3d(-g.h_mm, g.D_mm / 2, 0) : Eigen::Vector3d(0, g.D_mm / 2, -g.h_mm);
-}
-
 }  // namespace
 
 std::string angle_name(const std::string& joint, bool phi) { return joint + (phi ? "_phi" : "_theta"); }
@@ -79,7 +74,7 @@ RobotModel robot_model(const Rig& rig, const Body& body, const std::string& name
            "a ROS 2 or URDF model needs the limb axis along z of the distal unit");
     if (g.twist_deg != 0.0)
       fail(rig.source, 0, "joints." + s.joint, "a ROS 2 or URDF model needs a joint without twist");
-    const Eigen::Vector3d c = joint_centre(g);
+    const Eigen::Vector3d c = g.centre();
     const Pose centre = s.proximal_in_parent * translation(c);
     const Pose rest = g.relative_pose({});
     const Pose behind = translation(-c) * rest * s.child_in_distal;

@@ -51,37 +51,10 @@ Motion from_angles(const Rig& rig, const Body& body, const std::string& path) {
 }
 
 Motion from_skeleton(const Body& body, const std::string& path) {
-  CsvReader in(path);
-  const size_t c_t = in.require("t_s"), c_body = in.require("body"), c_seg = in.require("segment");
-  const size_t c_x = in.require("x_mm"), c_y = in.require("y_mm"), c_z = in.require("z_mm");
-  const size_t c_qw = in.require("qw"), c_qx = in.require("qx"), c_qy = in.require("qy"), c_qz = in.require("qz");
+  std::vector<std::string> ids;
+  for (const auto& s : body.segments) ids.push_back(s.id);
   Motion m;
-  std::string body_id;
-  std::optional<double> t;
-  std::map<std::string, Pose> now;
-  long frame_line = 0;
-  auto close_frame = [&] {
-    if (!t) return;
-    for (const auto& s : body.segments)
-      if (!now.count(s.id)) fail(path, frame_line, "segment", "the frame at t_s " + std::to_string(*t) + " has no segment '" + s.id + "'");
-    m.frames.push_back({*t, body.joint_angles(now), now});
-    now.clear();
-  };
-  while (in.next()) {
-    const double ts = in.number(c_t);
-    const std::string b(in.field(c_body)), seg(in.field(c_seg));
-    if (body_id.empty()) body_id = b;
-    if (b != body_id) in.fail_field(c_body, "a second body '" + b + "' (the file holds '" + body_id + "')");
-    if (t && ts < *t) in.fail_field(c_t, "time goes back");
-    if (!t || ts != *t) close_frame(), t = ts, frame_line = in.line();
-    if (std::none_of(body.segments.begin(), body.segments.end(), [&](const BodySegment& s) { return s.id == seg; }))
-      in.fail_field(c_seg, "unknown segment '" + seg + "'");
-    if (now.count(seg)) in.fail_field(c_seg, "a second row of segment '" + seg + "' at the same t_s");
-    const Eigen::Quaterniond q(in.number(c_qw), in.number(c_qx), in.number(c_qy), in.number(c_qz));
-    if (std::abs(q.norm() - 1.0) > 1e-3) in.fail_field(c_qw, "the quaternion is not of unit length");
-    now[seg] = {q.normalized().toRotationMatrix(), Eigen::Vector3d(in.number(c_x), in.number(c_y), in.number(c_z))};
-  }
-  close_frame();
+  for (auto& f : read_skeleton(path, &ids)) m.frames.push_back({f.t_s, body.joint_angles(f.segments), std::move(f.segments)});
   return m;
 }
 

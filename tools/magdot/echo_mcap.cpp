@@ -37,10 +37,6 @@
 namespace magdot::cli {
 namespace {
 
-uint64_t wall_ns() {
-  return static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-}
 
 uint64_t as_time(int64_t stamp_ns) { return stamp_ns > 0 ? static_cast<uint64_t>(stamp_ns) : 0; }
 
@@ -54,7 +50,7 @@ class Recorder {
     return w_.add_channel(s->second, topic, "cdr");
   }
   void write(uint16_t channel, int64_t stamp_ns, const std::string& cdr) {
-    last_ = std::max(last_, wall_ns());
+    last_ = std::max(last_, static_cast<uint64_t>(dds::wall_clock_ns()));
     w_.write(channel, last_, as_time(stamp_ns), cdr);
   }
   void close() { w_.close(); }

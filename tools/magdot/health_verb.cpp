@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/limits.h"
+#include "dds/convert.h"
 #include "dds/node.h"
 #include "dds/service.h"
 #include "dds/status.h"
@@ -23,10 +24,6 @@ struct HealthOpts {
   int domain = -1;
 };
 
-int64_t wall_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
 
 void health(const HealthOpts& o) {
   dds::Node node("magdot-health", dds::domain_from_env(o.domain));
@@ -39,13 +36,13 @@ void health(const HealthOpts& o) {
     const auto s = reader.pop(std::chrono::milliseconds(100));
     if (!s || s->service().to_string() != o.service) continue;
     last = *s;
-    if (dds::assess_health(*last, wall_now_ns(), o.max_age_s).healthy) break;
+    if (dds::assess_health(*last, dds::wall_clock_ns(), o.max_age_s).healthy) break;
   }
   dds::arm_exit_watchdog("magdot health");
   char seconds[32];
   std::snprintf(seconds, sizeof seconds, "%g", o.timeout_s);
   if (!last) fail("", 0, o.service, std::string("no status within ") + seconds + " s");
-  const dds::Health h = dds::assess_health(*last, wall_now_ns(), o.max_age_s);
+  const dds::Health h = dds::assess_health(*last, dds::wall_clock_ns(), o.max_age_s);
   if (!h.healthy) fail("", 0, o.service, "unhealthy: " + h.reason);
   std::printf("%s: healthy, status %.1f s old, received=%llu published=%llu\n", o.service.c_str(), h.age_s,
               static_cast<unsigned long long>(last->received()), static_cast<unsigned long long>(last->published()));

@@ -12,6 +12,7 @@
 #include "common/error.h"
 #include "common/limits.h"
 #include "common/rig.h"
+#include "dds/convert.h"
 #include "dds/node.h"
 #include "dds/service.h"
 #include "magdot_idl/magdotPubSubTypes.h"
@@ -35,10 +36,6 @@ std::string default_web_dir() {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   return (exe.parent_path().parent_path() / "share/magdot/web").string();
-}
-
-int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 void run_view(const ViewOpts& o) {
@@ -76,7 +73,7 @@ void run_view(const ViewOpts& o) {
       }
       while (auto a = ang.pop(std::chrono::milliseconds(0))) batch.push_back(*a), ++angles;
       while (auto s = stat.pop(std::chrono::milliseconds(0))) {
-        server.broadcast(view::ViewModel::status_message(*s, static_cast<double>(wall_ns() - s->stamp_ns()) * 1e-9));
+        server.broadcast(view::ViewModel::status_message(*s, static_cast<double>(dds::wall_clock_ns() - s->stamp_ns()) * 1e-9));
         ++statuses;
       }
       // The traces in batches: ten messages a second, not five hundred.

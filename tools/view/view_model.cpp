@@ -5,7 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "common/csv.h"
+#include "common/results_csv.h"
 #include "common/error.h"
 #include "dds/cdr.h"
 #include "magdot_idl/magdotPubSubTypes.h"
@@ -103,9 +103,7 @@ std::string ViewModel::angles_message(const std::vector<msg::JointAngles>& rows)
 
 std::vector<SkeletonFrame> ViewModel::read_recording(const std::string& path) const {
   std::vector<SkeletonFrame> frames;
-  char head[8] = {};
-  std::ifstream(path, std::ios::binary).read(head, sizeof head);
-  if (std::memcmp(head, "\x89MCAP0\r\n", 8) == 0) {
+  if (mcap::is_mcap(path)) {
     mcap::McapReader r(path);
     r.read([&](const mcap::Schema& s, const mcap::Channel& c, const mcap::Message& m) {
       if (c.topic != "magdot/skeleton" || s.name != "magdot_msgs/msg/Skeleton") return true;
@@ -115,24 +113,14 @@ std::vector<SkeletonFrame> ViewModel::read_recording(const std::string& path) co
       return true;
     });
   } else {
-    CsvReader in(path);
-    const size_t c_t = in.require("t_s"), c_seg = in.require("segment"), c_x = in.require("x_mm"),
-                 c_y = in.require("y_mm"), c_z = in.require("z_mm"), c_qw = in.require("qw"), c_qx = in.require("qx"),
-                 c_qy = in.require("qy"), c_qz = in.require("qz");
-    double t = NAN;
-    while (in.next()) {
-      const double ts = in.number(c_t);
-      if (frames.empty() || ts != t) {
-        if (!frames.empty() && ts < t) in.fail_field(c_t, "time goes back");
-        frames.emplace_back();
-        frames.back().stamp_ns = std::llround(ts * 1e9);
-        frames.back().seq = frames.size() - 1;
-        t = ts;
-      }
-      const Eigen::Quaterniond q(in.number(c_qw), in.number(c_qx), in.number(c_qy), in.number(c_qz));
-      if (std::abs(q.norm() - 1.0) > 1e-3) in.fail_field(c_qw, "the quaternion is not of unit length");
-      frames.back().segments[std::string(in.field(c_seg))] = {
-          q.normalized().toRotationMatrix(), Eigen::Vector3d(in.number(c_x), in.number(c_y), in.number(c_z))};
+    std::vector<std::string> ids;
+    for (const auto& seg : body_.segments) ids.push_back(seg.id);
+    for (auto& r : read_skeleton(path, &ids)) {
+      SkeletonFrame f;
+      f.stamp_ns = std::llround(r.t_s * 1e9);
+      f.seq = frames.size();
+      f.segments = std::move(r.segments);
+      frames.push_back(std::move(f));
     }
   }
   if (frames.empty()) fail(path, 0, "", "no skeleton in the file");

@@ -29,8 +29,7 @@ CalibrationService::CalibrationService(const Rig& rig, const std::string& cal_pa
       in_(node_, dds::kRawTopic) {
   msg::CalibrationDoc doc;
   doc.rig(dds::rig_name(rig));
-  doc.stamp_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                   std::chrono::system_clock::now().time_since_epoch()).count());
+  doc.stamp_ns(dds::wall_clock_ns());
   doc.source(cal_path);
   doc.yaml(cal_ ? calibration_yaml(*cal_) : std::string());
   doc_out_.write(doc);
