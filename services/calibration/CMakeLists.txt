@@ -4,6 +4,7 @@ add_library(magdot_calibration STATIC
   bias_fit.cpp
   frame_corrector.cpp
   iron_calibration.cpp
+  joint_fit.cpp
   thermal_fit.cpp)
 target_link_libraries(magdot_calibration PUBLIC magdot_common)
 

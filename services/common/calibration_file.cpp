@@ -1,6 +1,7 @@
 #include "common/calibration_file.h"
 
 #include <cmath>
+#include <set>
 #include <cstdio>
 #include <fstream>
 
@@ -76,6 +77,13 @@ void Calibration::check_against(const Rig& rig) const {
   }
   for (const auto& [id, j] : joints)
     if (!rig.find_joint(id)) fail(source, 0, "joints." + id, "joint not in the rig " + rig.source);
+  for (const auto& [id, m] : joint_models) {
+    const Joint* j = rig.find_joint(id);
+    if (!j) fail(source, 0, "joints." + id, "joint not in the rig " + rig.source);
+    if (j->dof != m.dof)
+      fail(source, 0, "joints." + id + ".model.dof",
+           std::to_string(m.dof) + " degree(s) of freedom, the rig's joint has " + std::to_string(j->dof));
+  }
 }
 
 std::optional<Eigen::Vector3d> Calibration::background_reference(const std::string& unit) const {
@@ -107,6 +115,37 @@ Calibration parse_calibration(const std::string& text, const std::string& name) 
 
 namespace {
 
+// Centres farther than this from a unit's origin are no joint of a body (mm).
+constexpr double kMaxCentre_mm = 500.0;
+
+JointKinematics read_joint_model(const YamlContext& y, const YAML::Node& m, const std::string& k) {
+  JointKinematics jk;
+  const long dof = y.integer(y.child(m, "dof", k + ".dof"), k + ".dof");
+  if (dof != 1 && dof != 2) y.fail(m["dof"], k + ".dof", "must be 1 (hinge) or 2 (ball joint)");
+  jk.dof = static_cast<int>(dof);
+  for (auto [name, v] : {std::pair{"centre_s1_mm", &jk.centre_s1_mm}, std::pair{"centre_s2_mm", &jk.centre_s2_mm}}) {
+    *v = y.vec3(y.child(m, name, k + "." + name), k + "." + name);
+    if (!(v->norm() <= kMaxCentre_mm))
+      y.fail(m[name], k + "." + name, "farther than " + format_double(kMaxCentre_mm) + " mm from the unit");
+  }
+  if (jk.dof == 1) {
+    jk.axis_s1 = y.vec3(y.child(m, "axis_s1", k + ".axis_s1"), k + ".axis_s1");
+    if (std::abs(jk.axis_s1.norm() - 1.0) > 1e-3) y.fail(m["axis_s1"], k + ".axis_s1", "not a unit vector");
+    jk.axis_s1.normalize();
+    const YAML::Node r = y.child(m, "zero_R", k + ".zero_R");
+    if (!r.IsSequence() || r.size() != 9) y.fail(r, k + ".zero_R", "expected 9 numbers (row major)");
+    for (int j = 0; j < 9; ++j) jk.zero_R(j / 3, j % 3) = y.number(r[j], k + ".zero_R");
+    if (!((jk.zero_R.transpose() * jk.zero_R - Eigen::Matrix3d::Identity()).norm() < 1e-6) ||
+        !(jk.zero_R.determinant() > 0))
+      y.fail(r, k + ".zero_R", "not a rotation");
+  }
+  jk.sigma_centre_mm = y.number_or(m, "sigma_centre_mm", k + ".sigma_centre_mm", 0.0);
+  jk.sigma_axis_deg = y.number_or(m, "sigma_axis_deg", k + ".sigma_axis_deg", 0.0);
+  jk.rms_mm = y.number_or(m, "rms_mm", k + ".rms_mm", 0.0);
+  jk.frames = static_cast<long>(y.number_or(m, "frames", k + ".frames", 0.0));
+  return jk;
+}
+
 Calibration parse_calibration_document(const YAML::Node& root, const std::string& path) {
   YamlContext y(path);
   Calibration cal;
@@ -118,14 +157,19 @@ Calibration parse_calibration_document(const YAML::Node& root, const std::string
   if (const YAML::Node joints = root["joints"]) {
     if (!joints.IsMap()) y.fail(joints, "joints", "expected a mapping of joint ids");
     for (const auto& kv : joints) {
-      const std::string id = y.id(kv.first, "joints"), k = "joints." + id + ".skin";
-      const YAML::Node sk = y.child(kv.second, "skin", k);
-      SkinCorrection c;
-      c.zero_deg = y.number(y.child(sk, "zero_deg", k + ".zero_deg"), k + ".zero_deg");
-      c.scale = y.number(y.child(sk, "scale", k + ".scale"), k + ".scale");
-      c.landmark_deg = y.number_or(sk, "landmark_deg", k + ".landmark_deg", 0.0);
-      if (!(c.scale > 0.5 && c.scale < 2.0)) y.fail(sk["scale"], k + ".scale", "implausible (outside 0.5..2)");
-      cal.joints[id] = c;
+      const std::string id = y.id(kv.first, "joints");
+      if (!kv.second.IsMap() || (!kv.second["skin"] && !kv.second["model"]))
+        y.fail(kv.second, "joints." + id, "expected a skin correction, a model or both");
+      if (const YAML::Node sk = kv.second["skin"]) {
+        const std::string k = "joints." + id + ".skin";
+        SkinCorrection c;
+        c.zero_deg = y.number(y.child(sk, "zero_deg", k + ".zero_deg"), k + ".zero_deg");
+        c.scale = y.number(y.child(sk, "scale", k + ".scale"), k + ".scale");
+        c.landmark_deg = y.number_or(sk, "landmark_deg", k + ".landmark_deg", 0.0);
+        if (!(c.scale > 0.5 && c.scale < 2.0)) y.fail(sk["scale"], k + ".scale", "implausible (outside 0.5..2)");
+        cal.joints[id] = c;
+      }
+      if (const YAML::Node m = kv.second["model"]) cal.joint_models[id] = read_joint_model(y, m, "joints." + id + ".model");
     }
   }
   const YAML::Node units = y.child(root, "units", "units");
@@ -196,10 +240,29 @@ std::string calibration_yaml(const Calibration& cal) {
       }
     }
   }
-  if (!cal.joints.empty()) out += "joints:\n";
-  for (const auto& [id, c] : cal.joints) {
+  std::set<std::string> ids;
+  for (const auto& kv : cal.joints) ids.insert(kv.first);
+  for (const auto& kv : cal.joint_models) ids.insert(kv.first);
+  if (!ids.empty()) out += "joints:\n";
+  for (const auto& id : ids) {
     out += "  " + id + ":\n";  // ids of any length; put() formats numbers only
-    put(out, "    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f}\n", c.zero_deg, c.scale, c.landmark_deg);
+    if (const auto c = cal.joints.find(id); c != cal.joints.end())
+      put(out, "    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f}\n", c->second.zero_deg, c->second.scale,
+          c->second.landmark_deg);
+    const auto mi = cal.joint_models.find(id);
+    if (mi == cal.joint_models.end()) continue;
+    const JointKinematics& m = mi->second;
+    put(out, "    model:\n      dof: %d\n", m.dof);
+    put(out, "      centre_s1_mm: [%.6f, %.6f, %.6f]\n", m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z());
+    put(out, "      centre_s2_mm: [%.6f, %.6f, %.6f]\n", m.centre_s2_mm.x(), m.centre_s2_mm.y(), m.centre_s2_mm.z());
+    if (m.dof == 1) {
+      put(out, "      axis_s1: [%.12f, %.12f, %.12f]\n", m.axis_s1.x(), m.axis_s1.y(), m.axis_s1.z());
+      out += "      zero_R: [";
+      for (int j = 0; j < 9; ++j) put(out, "%s%.12f", j ? ", " : "", m.zero_R(j / 3, j % 3));
+      out += "]\n";
+    }
+    put(out, "      sigma_centre_mm: %.6f\n      sigma_axis_deg: %.6f\n      rms_mm: %.6f\n      frames: %ld\n",
+        m.sigma_centre_mm, m.sigma_axis_deg, m.rms_mm, m.frames);
   }
   return out;
 }
@@ -245,6 +308,17 @@ std::string describe(const Calibration& cal) {
   for (const auto& [id, c] : cal.joints) {
     std::snprintf(buf, sizeof buf, "  joint %s: skin (zero at %.3f°, scale %.5f, landmark %.1f°)\n", id.c_str(),
                   c.zero_deg, c.scale, c.landmark_deg);
+    s += buf;
+  }
+  for (const auto& [id, m] : cal.joint_models) {
+    if (m.dof == 1)
+      std::snprintf(buf, sizeof buf,
+                    "  joint %s: hinge model (axis [%.3f %.3f %.3f] ±%.2f°, centre ±%.2f mm, %ld frames)\n", id.c_str(),
+                    m.axis_s1.x(), m.axis_s1.y(), m.axis_s1.z(), m.sigma_axis_deg, m.sigma_centre_mm, m.frames);
+    else
+      std::snprintf(buf, sizeof buf, "  joint %s: ball model (centre [%.1f %.1f %.1f] mm ±%.2f mm, %ld frames)\n",
+                    id.c_str(), m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z(), m.sigma_centre_mm,
+                    m.frames);
     s += buf;
   }
   return s;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/kinematics.h"
 #include "common/rig.h"
 #include "common/sensor_model.h"
 
@@ -50,7 +51,8 @@ struct SkinCorrection {
 struct Calibration {
   std::string source;
   std::map<std::string, UnitCalibration> units;
-  std::map<std::string, SkinCorrection> joints;
+  std::map<std::string, SkinCorrection> joints;              // skin, per joint
+  std::map<std::string, JointKinematics> joint_models;       // kinematics, per joint
 
   // Checks the calibration against the rig: every unit and joint it names
   // exists, with the same number of sensors. Throws Error naming the key.

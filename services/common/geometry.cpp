@@ -1,5 +1,7 @@
 #include "common/geometry.h"
 
+#include <Eigen/SVD>
+
 #include <algorithm>
 #include <cmath>
 
@@ -26,6 +28,26 @@ Eigen::Matrix3d rot_vec(const Eigen::Vector3d& w) {
   const double a = w.norm();
   if (a < 1e-300) return Eigen::Matrix3d::Identity();
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+Eigen::Vector3d rot_log(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& Rs) {
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (const auto& R : Rs) sum += R;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
 Eigen::Vector3d rpy_deg(const Eigen::Matrix3d& R) {

@@ -1,5 +1,6 @@
 #pragma once
 // Rotations, poses and the joint angles of SPEC §2.
+#include <vector>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -19,6 +20,12 @@ Eigen::Matrix3d rot_z(double deg);
 Eigen::Vector3d rpy_deg(const Eigen::Matrix3d& R);
 // Rotation by |w| radians about w (the exponential map of so(3)).
 Eigen::Matrix3d rot_vec(const Eigen::Vector3d& w);
+// The cross-product matrix: skew(v) x = v × x.
+Eigen::Matrix3d skew(const Eigen::Vector3d& v);
+// rot_vec's inverse, the logarithm: the rotation vector of R (|w| ≤ π).
+Eigen::Vector3d rot_log(const Eigen::Matrix3d& R);
+// The rotation nearest the mean of `Rs` (the chordal mean).
+Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& Rs);
 
 // A rigid transform: v(parent) = R · v(child) + t, t in mm.
 struct Pose {

@@ -8,6 +8,11 @@ Eigen::Vector3d JointGeometry::centre() const {
   return dof == 1 ? Eigen::Vector3d(-h_mm, D_mm / 2, 0) : Eigen::Vector3d(0, D_mm / 2, -h_mm);
 }
 
+Pose JointKinematics::hinge_pose(double angle_rad) const {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(angle_rad, axis_s1).toRotationMatrix() * zero_R;
+  return {R, centre_s1_mm - R * centre_s2_mm};
+}
+
 Pose JointGeometry::relative_pose(const Angles& s) const {
   const Eigen::Vector3d rest_t(0, D_mm, 0);
   const Eigen::Matrix3d rest_R = rot_z(180.0);

@@ -34,6 +34,27 @@ struct JointGeometry {
   Eigen::Vector3d centre() const;
 };
 
+// A joint's kinematics as calibrated from a free motion of it (`magdot
+// calibrate joint`): the point it turns about, the same in S1 and in S2, and
+// for a hinge its axis, the same in both. The pose of S2 in S1 then follows
+// from the joint's rotation alone: a hinge's one angle about the axis, a
+// ball joint's rotation about the centre.
+struct JointKinematics {
+  int dof = 1;
+  Eigen::Vector3d centre_s1_mm = Eigen::Vector3d::Zero(), centre_s2_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_s1 = Eigen::Vector3d::UnitZ();      // hinge: unit axis, in S1
+  Eigen::Matrix3d zero_R = Eigen::Matrix3d::Identity();    // hinge: R12 at the model's angle 0
+  // The fit's: 1σ of the centre (mm, its worst direction) and of the axis
+  // (deg), RMS of the poses about the model (mm), frames used.
+  double sigma_centre_mm = 0.0, sigma_axis_deg = 0.0, rms_mm = 0.0;
+  long frames = 0;
+
+  // Hinge: the pose at the model's angle (rad) about the axis.
+  Pose hinge_pose(double angle_rad) const;
+  // Ball: the pose whose rotation is R, its translation from the centre.
+  Pose ball_pose(const Eigen::Matrix3d& R) const { return {R, centre_s1_mm - R * centre_s2_mm}; }
+};
+
 // A body: segments in a tree, linked by joints (each with its own pair of
 // units) or rigidly. Read from the rig's `body` key; a rig without one is a
 // single joint whose proximal unit is the root.

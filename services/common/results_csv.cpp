@@ -19,6 +19,7 @@ std::vector<AngleRow> read_angles(const std::string& path) {
   CsvReader r(path);
   const size_t t = r.require("t_s"), j = r.require("joint"), th = r.require("theta_deg"),
                ph = r.require("phi_deg");
+  const long sth = r.optional("sigma_theta_deg"), sph = r.optional("sigma_phi_deg");
   std::vector<AngleRow> rows;
   std::map<std::string, double> last_t;  // per joint: rows come in time order, once each
   auto angle = [&](size_t i) {
@@ -30,6 +31,11 @@ std::vector<AngleRow> read_angles(const std::string& path) {
     AngleRow a{r.number(t), std::string(r.field(j)), angle(th), std::nullopt, r.line()};
     if (!valid_id(a.joint)) r.fail_field(j, "'" + a.joint + "' is not a joint id");
     if (!r.empty(ph)) a.phi_deg = angle(ph);
+    for (auto [col, out] : {std::pair{sth, &a.sigma_theta_deg}, std::pair{sph, &a.sigma_phi_deg}}) {
+      if (col < 0 || r.empty(static_cast<size_t>(col))) continue;
+      *out = r.number(static_cast<size_t>(col));
+      if (!(**out >= 0)) r.fail_field(static_cast<size_t>(col), "a sigma must be >= 0");
+    }
     const auto [it, fresh] = last_t.try_emplace(a.joint, a.t_s);
     if (!fresh) {
       if (a.t_s == it->second) r.fail_field(t, "a second row of joint " + a.joint + " at " + std::string(r.field(t)));

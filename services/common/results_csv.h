@@ -18,6 +18,8 @@ struct AngleRow {
   double theta_deg;
   std::optional<double> phi_deg;  // empty for 1-DoF joints
   long line;
+  // From the columns sigma_theta_deg / sigma_phi_deg where the file has them.
+  std::optional<double> sigma_theta_deg = std::nullopt, sigma_phi_deg = std::nullopt;
 };
 std::vector<AngleRow> read_angles(const std::string& path);
 

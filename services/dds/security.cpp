@@ -92,6 +92,12 @@ std::string iso_utc(std::chrono::system_clock::time_point t) {
 
 }  // namespace
 
+// Every magdot/* submessage and payload is encrypted, and discovery and
+// liveliness; the RTPS message as a whole is not (rtps_protection_kind
+// NONE): Fast DDS 2.9 leaves no room for the whole-message encoding in a
+// full message ("TODO Control message size if it will be encrypted" in its
+// RTPSMessageGroup::send), and its Debian build aborts on an assertion when
+// a burst of samples fills one (docs/security.md).
 std::string governance_xml() {
   return header("governance") +
          "  <domain_access_rules>\n"
@@ -101,7 +107,7 @@ std::string governance_xml() {
          "      <enable_join_access_control>true</enable_join_access_control>\n"
          "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
          "      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>\n"
-         "      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>\n"
+         "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
          "      <topic_access_rules>\n"
          "        <topic_rule>\n"
          "          <topic_expression>magdot/*</topic_expression>\n"

@@ -11,14 +11,21 @@
 namespace magdot::pipeline {
 
 TrackingStage::TrackingStage(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
-                             tracking::LocalizerOptions options, EstimateSink sink)
+                             tracking::LocalizerOptions options, EstimateSink sink,
+                             tracking::SmoothingOptions smoothing)
     : rig_(rig), sink_(std::move(sink)) {
   if (cal) skin_ = cal->joints;
   for (const auto& j : rig_.joints) {
-    joints_.push_back({&j, std::make_unique<tracking::JointTracker>(rig_, j, method, options), {}, {}, 1.0, -1});
+    joints_.push_back({&j, std::make_unique<tracking::JointTracker>(rig_, j, method, options), nullptr, {}, {}, 1.0, -1});
+    if (smoothing.mode != tracking::Smoothing::kNone)
+      joints_.back().smoother = std::make_unique<tracking::JointSmoother>(
+          j.dof, smoothing, [this, joint = &j](double t, const tracking::JointEstimate& e) { sink_(*joint, t, e); });
     if (!cal) continue;
     const auto p = cal->background_reference(j.proximal), d = cal->background_reference(j.distal);
     if (p && d) joints_.back().tracker->set_background_reference(*p, *d);
+    const auto model = cal->joint_models.find(j.id);
+    if (options.joint_model && method == tracking::Method::kJoint && model != cal->joint_models.end())
+      joints_.back().tracker->set_kinematics(model->second);
   }
 }
 
@@ -42,7 +49,10 @@ void TrackingStage::solve(JointTrack& js, const Prepared& p, const Prepared* bef
     e->sigma.sigma_theta_deg *= std::abs(skin->second.scale);
   }
   if (e->quality) ++counts_.flagged;
-  sink_(*js.joint, p.t_s, *e);
+  if (!js.smoother) return sink_(*js.joint, p.t_s, *e);
+  const long before_push = js.smoother->downweighted();
+  js.smoother->push(p.t_s, *e);
+  counts_.downweighted += js.smoother->downweighted() - before_push;
 }
 
 void TrackingStage::feed(const UnitFrame& f) {
@@ -69,16 +79,18 @@ void TrackingStage::feed(const UnitFrame& f) {
 }
 
 void TrackingStage::finish() {
-  for (auto& js : joints_)
+  for (auto& js : joints_) {
     if (js.pending) {
       solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, nullptr);
       js.pending.reset();
     }
+    if (js.smoother) js.smoother->finish();
+  }
 }
 
 Pipeline::Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
-                   tracking::LocalizerOptions options)
-    : rig_(rig), cal_(cal), corrector_(rig, cal), method_(method), options_(options) {
+                   tracking::LocalizerOptions options, tracking::SmoothingOptions smoothing)
+    : rig_(rig), cal_(cal), corrector_(rig, cal), method_(method), options_(options), smoothing_(smoothing) {
   if (cal) cal->check_against(rig);
 }
 
@@ -110,13 +122,64 @@ PipelineCounts Pipeline::replay(const std::string& recording, const std::string&
 PipelineCounts Pipeline::replay(FrameSource& source, const std::string& angles_out,
                                 const std::function<void(double)>& progress) {
   AnglesCsvWriter out(angles_out);
-  const PipelineCounts c = track(
+  motion_noise_.clear();
+  auto write = [&](const Joint& j, double t, const tracking::JointEstimate& e) {
+    out.row(t, j.id, j.dof, e.angles.theta_deg, e.angles.phi_deg, e.sigma.sigma_theta_deg, e.sigma.sigma_phi_deg,
+            e.quality, e.chi2_per_dof, e.field_mismatch_uT);
+  };
+  if (smoothing_.mode == tracking::Smoothing::kNone) {
+    const PipelineCounts c = track(source, write, progress);
+    out.close();
+    return c;
+  }
+  // Every estimate is held (what the filter reads of it, and the field
+  // mismatch), each joint's motion noise found, then each joint filtered
+  // and the rows written in the order they came.
+  struct Held {
+    const Joint* joint;
+    tracking::AngleMeasurement m;
+    double field_mismatch_uT;
+  };
+  std::vector<Held> held;
+  PipelineCounts c = track(
       source,
       [&](const Joint& j, double t, const tracking::JointEstimate& e) {
-        out.row(t, j.id, j.dof, e.angles.theta_deg, e.angles.phi_deg, e.sigma.sigma_theta_deg, e.sigma.sigma_phi_deg,
-                e.quality, e.chi2_per_dof, e.field_mismatch_uT);
+        held.push_back({&j,
+                        {t, e.angles, e.sigma.sigma_theta_deg, e.sigma.sigma_phi_deg, e.chi2_per_dof, e.quality},
+                        e.field_mismatch_uT});
       },
       progress);
+  for (const auto& j : rig_.joints) {
+    std::vector<size_t> rows;
+    std::vector<tracking::AngleMeasurement> ms;
+    for (size_t i = 0; i < held.size(); ++i)
+      if (held[i].joint == &j) rows.push_back(i), ms.push_back(held[i].m);
+    if (rows.empty()) continue;
+    tracking::SmoothingOptions o = smoothing_;
+    if (!(o.motion_noise > 0)) o.motion_noise = tracking::estimate_motion_noise(ms, j.dof);
+    motion_noise_[j.id] = o.motion_noise;
+    size_t next = 0;
+    tracking::JointSmoother smoother(j.dof, o, [&](double, const tracking::JointEstimate& e) {
+      Held& h = held[rows[next++]];
+      h.m.angles = e.angles;
+      h.m.sigma_theta_deg = e.sigma.sigma_theta_deg;
+      h.m.sigma_phi_deg = e.sigma.sigma_phi_deg;
+    });
+    for (const auto& m : ms) {
+      tracking::JointEstimate e;
+      e.angles = m.angles;
+      e.sigma.sigma_theta_deg = m.sigma_theta_deg;
+      e.sigma.sigma_phi_deg = m.sigma_phi_deg;
+      e.chi2_per_dof = m.chi2_per_dof;
+      e.quality = m.quality;
+      smoother.push(m.t_s, e);
+    }
+    smoother.finish();
+    c.downweighted += smoother.downweighted();
+  }
+  for (const Held& h : held)
+    out.row(h.m.t_s, h.joint->id, h.joint->dof, h.m.angles.theta_deg, h.m.angles.phi_deg, h.m.sigma_theta_deg,
+            h.m.sigma_phi_deg, h.m.quality, h.m.chi2_per_dof, h.field_mismatch_uT);
   out.close();
   return c;
 }
@@ -196,6 +259,26 @@ calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibrat
   return c;
 }
 
+calibration::JointFit fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
+                                const std::string& joint, double t0, double t1) {
+  const Joint* j = rig.find_joint(joint);
+  if (!j) fail(rig.source, 0, "--joint", "unknown joint '" + joint + "'");
+  if (!(t1 > t0)) fail("", 0, "--to", "the window must end after it starts");
+  calibration::Calibration without = cal;
+  without.joint_models.erase(joint);  // fit on the free solve's poses
+  Pipeline p(rig, &without, tracking::Method::kJoint, {});
+  std::vector<calibration::PoseSample> poses;
+  constexpr uint32_t kDoubtful = tracking::kQualityResidual | tracking::kQualitySaturated | tracking::kQualityInterference;
+  p.track(
+      recording,
+      [&](const Joint& jj, double t, const tracking::JointEstimate& e) {
+        if (jj.id != joint || t < t0 || t > t1 || (e.quality & kDoubtful) || !e.sigma.observable) return;
+        poses.push_back({t, e.s2_in_s1, e.sigma.covariance.topLeftCorner<6, 6>()});
+      },
+      {});
+  return calibration::fit_joint_kinematics(*j, default_geometry(rig).at(joint), poses, recording);
+}
+
 std::string format_counts(const PipelineCounts& c) {
   char buf[256];
   if (c.poses > 0 || c.pairs + c.unpaired == 0)
@@ -203,7 +286,9 @@ std::string format_counts(const PipelineCounts& c) {
   else
     std::snprintf(buf, sizeof buf, "%ld unit frames, %ld pairs, %ld unpaired, %ld unsolved, %ld flagged", c.frames,
                   c.pairs, c.unpaired, c.unsolved, c.flagged);
-  return buf;
+  std::string s = buf;
+  if (c.downweighted) s += ", " + std::to_string(c.downweighted) + " down-weighted by the motion filter";
+  return s;
 }
 
 std::string summary_line(const std::string& verb, const PipelineCounts& c) {

@@ -10,10 +10,12 @@
 
 #include "common/calibration_file.h"
 #include "calibration/frame_corrector.h"
+#include "calibration/joint_fit.h"
 #include "common/csv.h"
 #include "common/recording.h"
 #include "common/rig.h"
 #include "tracking/joint_tracker.h"
+#include "tracking/motion_filter.h"
 
 namespace magdot::pipeline {
 
@@ -25,6 +27,7 @@ struct PipelineCounts {
   long unsolved = 0;    // pairs the tracker could not solve
   long flagged = 0;     // estimates with a quality flag
   long poses = 0;       // magnet poses written (localize)
+  long downweighted = 0;  // estimates the motion filter down-weighted as outliers
 };
 
 using EstimateSink = std::function<void(const Joint&, double t_s, const tracking::JointEstimate&)>;
@@ -34,11 +37,13 @@ using EstimateSink = std::function<void(const Joint&, double t_s, const tracking
 // proximal frame is paired with the nearer of the distal frames around it,
 // within half a period; every joint is tracked, the skin correction applied,
 // and each estimate goes to the sink at the proximal frame's time. Anything
-// that gives no estimate is counted.
+// that gives no estimate is counted. With `smoothing`, each joint's
+// estimates pass through its motion filter (tracking/motion_filter.h) first,
+// with the filter's one motion noise for every joint.
 class TrackingStage {
  public:
   TrackingStage(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
-                tracking::LocalizerOptions options, EstimateSink sink);
+                tracking::LocalizerOptions options, EstimateSink sink, tracking::SmoothingOptions smoothing = {});
   void feed(const UnitFrame& calibrated);
   // Solves the frames still waiting for a later partner frame.
   void finish();
@@ -52,6 +57,7 @@ class TrackingStage {
   struct JointTrack {
     const Joint* joint;
     std::unique_ptr<tracking::JointTracker> tracker;
+    std::unique_ptr<tracking::JointSmoother> smoother;  // with smoothing only
     std::optional<Prepared> pending, last_distal;
     double period = 1.0;  // shortest frame interval seen, for the pairing window
     double last_p_t = -1;
@@ -67,8 +73,10 @@ class TrackingStage {
 
 class Pipeline {
  public:
+  // `smoothing` is replay's: with a motion noise of 0, each joint's is its
+  // maximum-likelihood estimate from the whole recording (motion_noise()).
   Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
-           tracking::LocalizerOptions options);
+           tracking::LocalizerOptions options, tracking::SmoothingOptions smoothing = {});
   // Tracks every joint of the frames of `source`: each estimate, at the
   // proximal frame's time, goes to `sink` (skin correction applied when
   // calibrated).
@@ -83,6 +91,8 @@ class Pipeline {
                        const std::function<void(double)>& progress);
   PipelineCounts replay(const std::string& recording, const std::string& angles_out,
                         const std::function<void(double)>& progress);
+  // Per joint, the motion noise (deg²/s³) the last replay's filter used.
+  const std::map<std::string, double>& motion_noise() const { return motion_noise_; }
 
  private:
   const Rig& rig_;
@@ -90,6 +100,8 @@ class Pipeline {
   calibration::FrameCorrector corrector_;
   tracking::Method method_;
   tracking::LocalizerOptions options_;
+  tracking::SmoothingOptions smoothing_;
+  std::map<std::string, double> motion_noise_;
 };
 
 std::string format_counts(const PipelineCounts& c);
@@ -109,5 +121,13 @@ struct SkinHolds {
 calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibration& cal,
                                      const std::string& recording, const std::string& joint, const SkinHolds& holds,
                                      tracking::Method method = tracking::Method::kJoint);
+
+// Joint calibration: tracks `joint` through [t0, t1] of a recording of its
+// free motion with the free per-frame solve (any model of the joint in
+// `cal` left out), and fits its kinematics to the unflagged frames' poses
+// (calibration/joint_fit.h). Throws Error naming the option when the motion
+// does not excite the model.
+calibration::JointFit fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
+                                const std::string& joint, double t0, double t1);
 
 }  // namespace magdot::pipeline

@@ -87,8 +87,7 @@ AngleBound unobservable() {
 // The twelve parameters (perturbed()'s) of `p` about `truth`.
 Params parameters_of(const Pose& truth, const Pose& p) {
   Params x = Params::Zero();
-  const Eigen::AngleAxisd aa(truth.R.transpose() * p.R);
-  x.segment<3>(0) = aa.angle() * aa.axis();
+  x.segment<3>(0) = rot_log(truth.R.transpose() * p.R);
   x.segment<3>(3) = p.t - truth.t;
   return x;
 }

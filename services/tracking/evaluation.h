@@ -1,7 +1,10 @@
 #pragma once
 // Angle errors against the truth (`magdot eval`): RMSE, mean, max per joint
-// and angle, and coverage (rows written / truth rows).
+// and angle, coverage (rows written / truth rows), and where the rows carry
+// their σ, the fraction of rows whose error lies within 2σ (about 95 % when
+// σ is honest).
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,7 +16,11 @@ struct ErrorStats {
   long n = 0;
   double sum = 0, sum2 = 0, max_abs = 0;
   double last = 0;  // the latest error added
+  long with_sigma = 0, within_2sigma = 0;
   void add(double e);
+  void add(double e, const std::optional<double>& sigma);
+  // Of the rows with a σ, the fraction within 2σ (NaN without any).
+  double within_2sigma_fraction() const;
   double rmse() const;
   double mean() const { return n ? sum / n : 0.0; }
 };

@@ -6,12 +6,6 @@
 
 namespace magdot::tracking {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& w) {
   const double a = w.norm();
   const Eigen::Matrix3d W = skew(w);

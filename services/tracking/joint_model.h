@@ -18,7 +18,6 @@ Eigen::Vector3d joint_model_field(const Magnet& partner, double octupole_mm2, bo
                                   const Eigen::Vector3d& sensor_mm, Eigen::Matrix3d* d_rotation,
                                   Eigen::Matrix3d* d_translation);
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v);
 // The right Jacobian of SO(3): d(exp(ω + δ)) = exp(ω) [J_r(ω) δ]×.
 Eigen::Matrix3d right_jacobian(const Eigen::Vector3d& w);
 

@@ -2,6 +2,10 @@
 
 #include <ceres/ceres.h>
 
+#include <memory>
+#include <stdexcept>
+
+#include "tracking/constrained_residual.h"
 #include "tracking/joint_model.h"
 #include "tracking/paper_angles.h"
 #include "tracking/solver_options.h"
@@ -41,6 +45,13 @@ void JointTracker::set_background_reference(const Eigen::Vector3d& proximal_uT, 
   reference_ = std::make_pair(proximal_uT, distal_uT);
 }
 
+void JointTracker::set_kinematics(const JointKinematics& k) {
+  if (k.dof != joint_.dof)
+    throw std::invalid_argument("joint " + joint_.id + ": kinematics of " + std::to_string(k.dof) + " DoF");
+  kinematics_ = k;
+  previous_.reset();
+}
+
 std::optional<Pose> JointTracker::initial_pose(const std::vector<WeightedReading>& p,
                                                const std::vector<WeightedReading>& d, JointEstimate& e) {
   e.seen_by_proximal = loc1_.solve(p);
@@ -64,6 +75,7 @@ std::optional<JointEstimate> JointTracker::update(const std::vector<WeightedRead
   JointEstimate e;
   if (saturated(p) || saturated(d)) e.quality |= kQualitySaturated;
   if (method_ == Method::kPaper) return paper_update(p, d, e);
+  if (kinematics_) return constrained_update(p, d, e);
   std::optional<Pose> start = previous_;
   if (!start) {
     start = initial_pose(p, d, e);
@@ -145,6 +157,157 @@ std::optional<JointTracker::PoseSolve> JointTracker::solve_with_restart(const st
     }
   }
   return best;
+}
+
+std::optional<JointTracker::PoseSolve> JointTracker::free_start(const std::vector<WeightedReading>& p,
+                                                                const std::vector<WeightedReading>& d,
+                                                                JointEstimate& e) {
+  const auto start = initial_pose(p, d, e);
+  if (!start) return std::nullopt;
+  return solve_pose(p, d, *start, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+}
+
+std::optional<JointEstimate> JointTracker::constrained_update(const std::vector<WeightedReading>& p,
+                                                              const std::vector<WeightedReading>& d,
+                                                              JointEstimate& e) {
+  std::optional<ConstrainedSolve> best;
+  if (previous_) best = solve_constrained(p, d, *previous_, g1_, g2_);
+  // No track yet, or a lost one: the free solve from fresh localisations
+  // gives the start, and the better of the two is kept.
+  if (!best || (best->chi2_per_dof > options_.lost_chi2_per_dof)) {
+    if (previous_) {
+      loc1_.reset();
+      loc2_.reset();
+      e.quality |= kQualityRestarted;
+    }
+    if (const auto f = free_start(p, d, e)) {
+      const auto again = solve_constrained(p, d, f->pose, f->g1, f->g2);
+      if (again && (!best || again->chi2_per_dof < best->chi2_per_dof)) best = again;
+    }
+  }
+  if (!best) return std::nullopt;
+  e.s2_in_s1 = best->pose;
+  e.chi2_per_dof = best->chi2_per_dof;
+  g1_ = best->g1;
+  g2_ = best->g2;
+  if (best->dof > 0 && e.chi2_per_dof * best->dof > chi2_quantile(best->dof, kResidualConfidence))
+    e.quality |= kQualityResidual;
+  previous_ = e.s2_in_s1;
+  e.angles = joint_angles(joint_, e.s2_in_s1.R);
+  // SPEC §2's angles' σ from the model parameters' covariance at the
+  // estimate (the solve's own Jacobian), through their derivatives.
+  const int n = constrained_parameters(*kinematics_);
+  Eigen::Matrix<double, 2, Eigen::Dynamic> G(2, n);
+  constexpr double kStep = 1e-6;  // rad
+  for (int j = 0; j < n; ++j) {
+    Eigen::Vector3d plus = best->q, minus = best->q;
+    plus[j] += kStep;
+    minus[j] -= kStep;
+    const Eigen::Matrix3d R0 =
+        n == 1 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity()) : Eigen::Matrix3d(best->pose.R * rot_vec(best->q).transpose());
+    const Angles ap = joint_angles(joint_, constrained_pose(*kinematics_, R0, plus.data()).R);
+    const Angles am = joint_angles(joint_, constrained_pose(*kinematics_, R0, minus.data()).R);
+    G(0, j) = wrap_deg(ap.theta_deg - am.theta_deg) / (2 * kStep);
+    G(1, j) = wrap_deg(ap.phi_deg - am.phi_deg) / (2 * kStep);
+  }
+  const Eigen::Matrix2d C = G * best->q_covariance.topLeftCorner(n, n) * G.transpose();
+  e.sigma = AngleBound{};
+  e.sigma.observable = C.allFinite();
+  e.sigma.sigma_theta_deg = std::sqrt(std::max(0.0, C(0, 0)));
+  e.sigma.sigma_phi_deg = joint_.dof == 2 ? std::sqrt(std::max(0.0, C(1, 1))) : 0.0;
+  if (reference_)
+    e.field_mismatch_uT = ((g1_ + reference_->first) - e.s2_in_s1.R * (g2_ + reference_->second)).norm();
+  return e;
+}
+
+Eigen::Vector3d JointTracker::refit_background(const std::vector<WeightedReading>& readings, bool on_proximal,
+                                               const Pose& pose) const {
+  const Magnet& partner = on_proximal ? u2_.magnet : u1_.magnet;
+  const double octupole = options_.field == FieldModel::kOctupole ? partner.octupole_mm2() : 0.0;
+  Eigen::Vector3d num = Eigen::Vector3d::Zero(), den = Eigen::Vector3d::Zero();
+  for (const auto& r : readings) {
+    const Eigen::Vector3d w2 = r.inv_sigma.cwiseProduct(r.inv_sigma);
+    const Eigen::Vector3d b = joint_model_field(partner, octupole, on_proximal, pose, r.sensor_mm, nullptr, nullptr);
+    num += w2.cwiseProduct(r.b_uT - b);
+    den += w2;
+  }
+  return num.cwiseQuotient(den.cwiseMax(1e-300));
+}
+
+std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(const std::vector<WeightedReading>& p,
+                                                                              const std::vector<WeightedReading>& d,
+                                                                              const Pose& start,
+                                                                              const Eigen::Vector3d& g1_0,
+                                                                              const Eigen::Vector3d& g2_0) const {
+  const JointKinematics& k = *kinematics_;
+  const int n = constrained_parameters(k);
+  const bool shared = reference_.has_value();
+  // The start: a hinge's angle about its axis from the model's zero, or a
+  // ball joint's rotation as it is.
+  double q[3] = {0, 0, 0};
+  Eigen::Matrix3d R0 = start.R;
+  if (n == 1) {
+    q[0] = rot_log(start.R * k.zero_R.transpose()).dot(k.axis_s1);
+    R0.setIdentity();
+  }
+  Eigen::Vector3d f1 = g1_0, f2 = g2_0;
+  if (shared) f1 = g1_0 + reference_->first;  // E: the field in S1
+  double x1[3] = {f1.x(), f1.y(), f1.z()}, x2[3] = {f2.x(), f2.y(), f2.z()};
+  std::vector<std::unique_ptr<ConstrainedUnitResidual>> blocks;  // outlive the problem, which does not own them
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  int active = 0;
+  for (const auto* side : {&p, &d}) {
+    const bool prox = side == &p;
+    for (const auto& r : *side) active += (r.inv_sigma.array() > 0).count();
+    const Magnet& partner = prox ? u2_.magnet : u1_.magnet;
+    const double octupole = options_.field == FieldModel::kOctupole ? partner.octupole_mm2() : 0.0;
+    BackgroundModel bg;
+    bg.shared = shared;
+    if (shared) bg.reference_uT = prox ? reference_->first : reference_->second;
+    blocks.push_back(std::make_unique<ConstrainedUnitResidual>(*side, partner, octupole, prox, k, R0, bg));
+    problem.AddResidualBlock(blocks.back().get(), nullptr, q, shared || prox ? x1 : x2);
+  }
+  const int params = n + (shared ? 3 : 6);
+  if (active < params + 6) return std::nullopt;
+  ceres::Solver::Options so = small_problem_options(options_.max_iterations);
+  so.function_tolerance = 1e-8;
+  so.parameter_tolerance = 1e-8;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  // The Fisher information of the parameters at the solution, from the
+  // residuals' own Jacobians.
+  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(params, params);
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const int rows = blocks[b]->num_residuals();
+    std::vector<double> res(rows), jq(rows * n), jf(rows * 3);
+    double* jac[2] = {jq.data(), jf.data()};
+    const double* x[2] = {q, shared || b == 0 ? x1 : x2};
+    blocks[b]->Evaluate(x, res.data(), jac);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, params);
+    J.leftCols(n) = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jq.data(), rows, n);
+    J.middleCols(shared || b == 0 ? n : n + 3, 3) =
+        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jf.data(), rows, 3);
+    info += J.transpose() * J;
+  }
+  ConstrainedSolve out;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(info);
+  const Eigen::MatrixXd cov = ldlt.solve(Eigen::MatrixXd::Identity(params, params));
+  out.q_covariance.topLeftCorner(n, n) = cov.topLeftCorner(n, n);
+  out.q = Eigen::Vector3d(q[0], q[1], q[2]);
+  out.pose = constrained_pose(k, R0, q);
+  if (shared) {
+    out.field = Eigen::Vector3d(x1[0], x1[1], x1[2]);
+    out.g1 = refit_background(p, true, out.pose);
+    out.g2 = refit_background(d, false, out.pose);
+  } else {
+    out.g1 = Eigen::Vector3d(x1[0], x1[1], x1[2]);
+    out.g2 = Eigen::Vector3d(x2[0], x2[1], x2[2]);
+  }
+  out.dof = active - params;
+  out.chi2_per_dof = out.dof > 0 ? 2.0 * summary.final_cost / out.dof : 0.0;
+  return out;
 }
 
 void JointTracker::test_uniform_field(JointEstimate& e) {

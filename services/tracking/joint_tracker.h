@@ -6,12 +6,18 @@
 //    translation) and both units' background fields from all twenty sensors
 //    together, the magnets known from the rig: the maximum-likelihood estimate
 //    of the very model behind `magdot crlb`, so it approaches that bound.
+//  - With the joint's calibrated kinematics (set_kinematics), Method::kJoint
+//    solves only the joint's rotation (a hinge's angle, a ball joint's
+//    rotation about its centre) and the backgrounds: one uniform field for
+//    both units where the bias references are set, else one per unit (the
+//    bound of `magdot crlb --model joint+field` / `joint`).
 #include <cstdint>
 #include <deque>
 #include <optional>
 #include <vector>
 
 #include "common/geometry.h"
+#include "common/kinematics.h"
 #include "common/rig.h"
 #include "tracking/crlb.h"
 #include "tracking/localizer.h"
@@ -49,6 +55,11 @@ class JointTracker {
   // backgrounds must be one uniform field (the Earth's), turned by R12; a
   // magnet near the joint breaks that, and is flagged kQualityInterference.
   void set_background_reference(const Eigen::Vector3d& proximal_uT, const Eigen::Vector3d& distal_uT);
+  // The joint's kinematics (`magdot calibrate joint`): from now on the pose
+  // is constrained to them. With the references, the uniform-field mismatch
+  // is part of χ² (kQualityResidual), and field_mismatch_uT is that of the
+  // units' backgrounds refitted at the constrained pose.
+  void set_kinematics(const JointKinematics& k);
   // nullopt when the frame pair cannot be solved (too few usable axes).
   std::optional<JointEstimate> update(const std::vector<WeightedReading>& proximal,
                                       const std::vector<WeightedReading>& distal);
@@ -80,6 +91,29 @@ class JointTracker {
   // The uniform-field test against the bias references: flags kQualityInterference.
   void test_uniform_field(JointEstimate& e);
 
+  // One constrained solve's result.
+  struct ConstrainedSolve {
+    Pose pose;
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();  // the model's parameters (1 or 3)
+    Eigen::Matrix3d q_covariance = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d field = Eigen::Vector3d::Zero();  // E in S1 (shared), else unused
+    Eigen::Vector3d g1, g2;
+    double chi2_per_dof;
+    int dof;
+  };
+  std::optional<JointEstimate> constrained_update(const std::vector<WeightedReading>& proximal,
+                                                  const std::vector<WeightedReading>& distal, JointEstimate& e);
+  // A free start: the two localisations and the free solve from them.
+  std::optional<PoseSolve> free_start(const std::vector<WeightedReading>& proximal,
+                                      const std::vector<WeightedReading>& distal, JointEstimate& e);
+  std::optional<ConstrainedSolve> solve_constrained(const std::vector<WeightedReading>& proximal,
+                                                    const std::vector<WeightedReading>& distal, const Pose& start,
+                                                    const Eigen::Vector3d& g1_0, const Eigen::Vector3d& g2_0) const;
+  // Each unit's background at `pose`: the weighted mean of what the partner's
+  // magnet leaves of its readings.
+  Eigen::Vector3d refit_background(const std::vector<WeightedReading>& readings, bool on_proximal,
+                                   const Pose& pose) const;
+
   const Joint& joint_;
   const Unit& u1_;
   const Unit& u2_;
@@ -89,6 +123,7 @@ class JointTracker {
   std::optional<Pose> previous_;
   Eigen::Vector3d g1_ = Eigen::Vector3d::Zero(), g2_ = Eigen::Vector3d::Zero();  // backgrounds, warm start
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> reference_;
+  std::optional<JointKinematics> kinematics_;
   std::deque<double> window_;  // recent uniform-field test statistics
   double window_sum_ = 0.0;
   SensorModel model_;

@@ -39,6 +39,9 @@ struct LocalizerOptions {
   FieldModel field = FieldModel::kDipole;
   double lost_chi2_per_dof = 4.0;  // beyond this the track is lost: start globally
   int max_iterations = 30;
+  // The joint tracker: constrain the pose to the joint's calibrated
+  // kinematics where the calibration holds them (false: the free solve).
+  bool joint_model = true;
 };
 
 class MagnetLocalizer {

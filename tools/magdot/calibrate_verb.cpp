@@ -1,6 +1,7 @@
 // magdot calibrate thermal|bias|show: the calibration file of a rig.
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <cstdlib>
 #include <functional>
 #include <filesystem>
@@ -68,7 +69,8 @@ void add_step(CLI::App* parent, const char* name, const char* help, const char* 
 }  // namespace
 
 void add_calibrate_verb(CLI::App& app) {
-  auto* cal = app.add_subcommand("calibrate", "Calibration: thermal (Sec. 3.4), bias (Sec. 3.3.1), iron, skin (Sec. 3.5.2), show");
+  auto* cal = app.add_subcommand(
+      "calibrate", "Calibration: thermal (Sec. 3.4), bias (Sec. 3.3.1), iron, joint, skin (Sec. 3.5.2), show");
   cal->require_subcommand(1);
   add_step(cal, "thermal", "Fit the thermal coefficients k from a thermal recording",
            "Thermal recording (stationary units, temperature changing >= 3 °C)",
@@ -112,6 +114,32 @@ void add_calibrate_verb(CLI::App& app) {
     c.source = so->out;
     calibration::save_calibration(c, so->out);
     std::printf("%s: skin of %s: zero at %.3f°, scale %.5f\n", so->out.c_str(), so->joint.c_str(), fit.zero_deg, fit.scale);
+  });
+
+  struct JointOpts {
+    std::string rig, cal, input, joint, out;
+    double from = 0.0, to = std::numeric_limits<double>::infinity();
+  };
+  auto jo = std::make_shared<JointOpts>();
+  auto* jc = cal->add_subcommand(
+      "joint", "Fit a joint's kinematics (a hinge's axis and a point on it, a ball joint's centre) from a free motion");
+  jc->add_option("--rig", jo->rig, "Rig YAML file")->required();
+  jc->add_option("--cal", jo->cal, "Calibration to extend (thermal and bias already fitted)")->required();
+  jc->add_option("--input", jo->input, "Recording of the joint moved freely (10-20 s: a hinge through its range, a "
+                                       "ball joint in more than one plane)")->required();
+  jc->add_option("--joint", jo->joint, "Joint id")->required();
+  jc->add_option("--from", jo->from, "Start of the motion in the recording (s; default its start)");
+  jc->add_option("--to", jo->to, "End of the motion in the recording (s; default its end)");
+  jc->add_option("--out", jo->out, "Calibration file to write")->required();
+  jc->callback([jo] {
+    const Rig rig = load_rig(jo->rig);
+    calibration::Calibration c = calibration::load_calibration(jo->cal);
+    c.check_against(rig);
+    const auto fit = pipeline::fit_joint(rig, c, jo->input, jo->joint, jo->from, jo->to);
+    c.joint_models[jo->joint] = fit.model;
+    c.source = jo->out;
+    calibration::save_calibration(c, jo->out);
+    std::printf("%s: %s\n", jo->out.c_str(), calibration::describe(*rig.find_joint(jo->joint), fit).c_str());
   });
 
   auto* show = cal->add_subcommand("show", "Print what a calibration file holds");

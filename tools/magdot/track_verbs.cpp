@@ -24,6 +24,7 @@ struct TrackOpts {
   std::string rig, cal, input, out, summary;
   tracking::Method method = tracking::Method::kJoint;
   tracking::LocalizerOptions localizer;
+  tracking::SmoothingOptions smoothing;
 };
 
 void add_track_options(CLI::App* cmd, TrackOpts& o, const char* out_help, bool with_method) {
@@ -68,16 +69,21 @@ void add_track_verbs(CLI::App& app) {
   auto ro = std::make_shared<TrackOpts>();
   auto* rep = app.add_subcommand("replay", "Track every joint of a recording (joint angles CSV)");
   add_track_options(rep, *ro, "Joint angles CSV to write", true);
+  cli::add_smoothing_options(rep, ro->smoothing, true, true);
   rep->callback([ro] {
     const Rig rig = load_rig(ro->rig);
     std::optional<calibration::Calibration> cal;
     if (!ro->cal.empty()) cal = calibration::load_calibration(ro->cal);
-    Pipeline p(rig, cal ? &*cal : nullptr, ro->method, ro->localizer);
+    Pipeline p(rig, cal ? &*cal : nullptr, ro->method, ro->localizer, ro->smoothing);
     Progress progress("replay");
     const auto source = dds::open_frame_source(ro->input, rig);
     const PipelineCounts c = p.replay(*source, ro->out, [&](double f) { progress.update(f); });
     progress.done();
     std::printf("%s: %s%s\n", ro->out.c_str(), format_counts(c).c_str(), cal ? "" : kUncalibrated);
+    for (const auto& [joint, q] : p.motion_noise())
+      std::printf("%s: %s filter, motion noise %.4g deg^2/s^3%s\n", joint.c_str(),
+                  tracking::smoothing_name(ro->smoothing).c_str(), q,
+                  ro->smoothing.motion_noise > 0 ? "" : " (maximum likelihood)");
     write_summary(*ro, "replay", c);
   });
 

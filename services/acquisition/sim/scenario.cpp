@@ -253,11 +253,18 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
   if (s.rate_hz > 200) y.fail(root["rate_hz"], "rate_hz", "must be at most 200 Hz (the MLX90393 array's limit)");
   if (root["noise"]) s.noise = y.boolean(root["noise"], "noise");
   if (const YAML::Node m = root["magnets"]) {
-    check_keys(y, m, "magnets", {"model"});
+    check_keys(y, m, "magnets", {"model", "moment_tolerance_pct", "direction_tolerance_deg", "position_tolerance_mm"});
     const std::string model = m["model"] ? y.string(m["model"], "magnets.model") : "cylinder";
     if (model != "cylinder" && model != "dipole")
       y.fail(m["model"], "magnets.model", "must be cylinder or dipole");
     s.cylinder_magnets = model == "cylinder";
+    s.magnet_moment_pct = non_negative(y, m, "moment_tolerance_pct", "magnets.moment_tolerance_pct", 0.0);
+    s.magnet_direction_deg = non_negative(y, m, "direction_tolerance_deg", "magnets.direction_tolerance_deg", 0.0);
+    s.magnet_position_mm = non_negative(y, m, "position_tolerance_mm", "magnets.position_tolerance_mm", 0.0);
+    if (s.magnet_moment_pct > 30) y.fail(m["moment_tolerance_pct"], "magnets.moment_tolerance_pct", "must be at most 30");
+    if (s.magnet_direction_deg > 30)
+      y.fail(m["direction_tolerance_deg"], "magnets.direction_tolerance_deg", "must be at most 30");
+    if (s.magnet_position_mm > 5) y.fail(m["position_tolerance_mm"], "magnets.position_tolerance_mm", "must be at most 5");
   }
   parse_kinematics(y, root, rig, s);
   parse_motions(y, root, rig, s);

@@ -73,6 +73,10 @@ struct Scenario {
   double duration_s = 0.0;
   bool noise = true;          // false: no noise, quantisation or sensor errors
   bool cylinder_magnets = true;  // false: point dipoles (the sizes are the rig's)
+  // Real magnets differ from the rig's: each unit's is drawn once, its
+  // moment off by this σ (%), its direction tilted by this σ about each of
+  // two axes across it (deg), its centre moved by this σ per axis (mm).
+  double magnet_moment_pct = 0.0, magnet_direction_deg = 0.0, magnet_position_mm = 0.0;
   std::map<std::string, JointMotion> motions;     // per joint
   std::map<std::string, JointGeometry> geometry;  // per joint
   TemperatureProfile temperature;

@@ -30,7 +30,20 @@ Simulator::Simulator(const Rig& rig, const Scenario& sc)
   for (const auto& u : rig.units) {
     UnitState s;
     s.unit = &u;
-    for (const auto& p : u.sensors_mm) s.own_field.push_back(magnet_field(u.magnet, u.magnet.position_mm, u.magnet.moment(), p));
+    s.magnet = u.magnet;
+    if (sc.magnet_moment_pct > 0 || sc.magnet_direction_deg > 0 || sc.magnet_position_mm > 0) {
+      // One draw after the other (see remount): the same session whatever compiled it.
+      double d[6];
+      for (double& v : d) v = normal_(rng_);
+      s.magnet.moment_Am2 *= 1.0 + 0.01 * sc.magnet_moment_pct * d[0];
+      const Eigen::Vector3d m = u.magnet.moment_dir;
+      const Eigen::Vector3d across1 = m.unitOrthogonal(), across2 = m.cross(across1);
+      s.magnet.moment_dir =
+          (rot_vec(deg2rad(sc.magnet_direction_deg) * (d[1] * across1 + d[2] * across2)) * m).normalized();
+      s.magnet.position_mm += sc.magnet_position_mm * Eigen::Vector3d(d[3], d[4], d[5]);
+    }
+    const Magnet& mag = s.magnet;
+    for (const auto& p : u.sensors_mm) s.own_field.push_back(magnet_field(mag, mag.position_mm, mag.moment(), p));
     // The clock offset is kept well inside half a period so frames stay in order.
     const double limit = 0.2 / sc.rate_hz;
     s.clock_offset_s = std::clamp(normal_(rng_) * sc.clock_offset_ms_sigma * 1e-3, -limit, limit);
@@ -131,7 +144,7 @@ void Simulator::run_session(SimulationSink& sink) {
     const std::map<std::string, Pose> world = body_.unit_poses(rig_, sc_.room.root_pose(t), states, skin);
     for (size_t i = 0; i < units_.size(); ++i) {
       poses[i] = world.at(units_[i].unit->id);
-      const Magnet& m = units_[i].unit->magnet;
+      const Magnet& m = units_[i].magnet;
       magnets[i] = {poses[i].apply(m.position_mm), poses[i].R * m.moment()};
     }
     // Uniform fields and interferers, in the world frame.
@@ -155,7 +168,7 @@ void Simulator::run_session(SimulationSink& sink) {
         const Eigen::Vector3d p = P.apply(u.unit->sensors_mm[s]);
         Eigen::Vector3d b = uniform_world;
         for (size_t j = 0; j < magnets.size(); ++j)
-          if (j != i) b += magnet_field(units_[j].unit->magnet, magnets[j].position, magnets[j].moment, p);
+          if (j != i) b += magnet_field(units_[j].magnet, magnets[j].position, magnets[j].moment, p);
         for (const auto& m : extra) b += physics::DipoleField::field(m.position, m.moment, p);
         external[s] = P.R.transpose() * b;
       }

@@ -91,6 +91,7 @@ class Simulator {
  private:
   struct UnitState {
     const Unit* unit;
+    Magnet magnet;  // the real one: the rig's within the scenario's tolerances
     std::vector<Eigen::Vector3d> own_field;  // own magnet at each sensor, unit frame
     double clock_offset_s = 0.0;
   };

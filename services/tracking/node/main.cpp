@@ -23,6 +23,7 @@ int service_main(int argc, char** argv) {
                  "the latency paid for order (default 0.25; more when replaying faster than real time)")
       ->check(CLI::NonNegativeNumber);
   cli::add_tracker_options(&app, o.localizer, &o.method);
+  cli::add_smoothing_options(&app, o.smoothing, false, false);
   dds::add_service_options(app, so);
   return dds::run_service(app, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);

@@ -51,7 +51,7 @@ void TrackingService::take_calibration(const msg::CalibrationDoc& d) {
                d.yaml().empty() ? "none (uncorrected frames)" : d.source().c_str());
   stage_ = std::make_unique<pipeline::TrackingStage>(
       rig_, cal_ ? &*cal_ : nullptr, o_.method, o_.localizer,
-      [this](const Joint& j, double t, const JointEstimate& e) { publish(j, t, e); });
+      [this](const Joint& j, double t, const JointEstimate& e) { publish(j, t, e); }, o_.smoothing);
   // Frames go to the stage in time order across units, as replay reads them.
   std::vector<std::string> units;
   for (const auto& j : rig_.joints) units.push_back(j.proximal), units.push_back(j.distal);

@@ -18,6 +18,7 @@
 #include "pipeline/time_order.h"
 #include "tracking/joint_tracker.h"
 #include "tracking/localizer.h"
+#include "tracking/motion_filter.h"
 
 namespace magdot::tracking {
 
@@ -27,6 +28,8 @@ struct TrackingServiceOptions {
   // Seconds of frame time a unit's frame may arrive behind later frames and
   // still be paired in order: the latency paid for order.
   double reorder_window_s = 0.25;
+  // The motion filter of each joint's angles (none by default).
+  SmoothingOptions smoothing;
 };
 
 class TrackingService : public dds::ServiceNode {

@@ -1,0 +1,177 @@
+#include "calibration/joint_fit.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "common/error.h"
+#include "common/geometry.h"
+
+namespace magdot::calibration {
+namespace {
+
+// Weight of the hinge's gauge row: the point on the axis nearest the
+// nominal centre (1/mm², far above any frame's).
+constexpr double kGaugeWeight = 1e8;
+
+struct CentreSolve {
+  Eigen::Vector3d c1, c2;
+  Eigen::Matrix<double, 6, 6> covariance;
+  double rms_mm;
+};
+
+// c1 − R_i c2 = t_i in every frame, each weighted by the inverse covariance
+// of its residual (rotation and translation, linearised at c2); for a hinge
+// one more row fixes the point along the axis. Two passes: the weights
+// need c2.
+CentreSolve solve_centres(const std::vector<PoseSample>& poses, const Eigen::Vector3d* axis,
+                          const Eigen::Vector3d& nominal_c1) {
+  Eigen::Vector3d c2 = Eigen::Vector3d::Zero();
+  CentreSolve out{};
+  for (int pass = 0; pass < 3; ++pass) {
+    Eigen::Matrix<double, 6, 6> h = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    std::vector<Eigen::Matrix3d> weights;
+    for (const auto& p : poses) {
+      Eigen::Matrix<double, 3, 6> a;
+      a << Eigen::Matrix3d::Identity(), -p.s2_in_s1.R;
+      Eigen::Matrix3d w = Eigen::Matrix3d::Identity();
+      if (pass > 0) {
+        Eigen::Matrix<double, 3, 6> d;  // δr = R [c2]× δω − δt
+        d << p.s2_in_s1.R * skew(c2), -Eigen::Matrix3d::Identity();
+        w = (d * p.covariance * d.transpose()).inverse();
+      }
+      weights.push_back(w);
+      h += a.transpose() * w * a;
+      b += a.transpose() * w * p.s2_in_s1.t;
+    }
+    if (axis) {
+      Eigen::Matrix<double, 1, 6> g = Eigen::Matrix<double, 1, 6>::Zero();
+      g.head<3>() = axis->transpose();
+      h += kGaugeWeight * g.transpose() * g;
+      b += kGaugeWeight * g.transpose() * axis->dot(nominal_c1);
+    }
+    const Eigen::Matrix<double, 6, 1> x = h.ldlt().solve(b);
+    out.c1 = x.head<3>();
+    out.c2 = c2 = x.tail<3>();
+    double chi2 = 0, sum2 = 0;
+    for (size_t i = 0; i < poses.size(); ++i) {
+      const Eigen::Vector3d r = out.c1 - poses[i].s2_in_s1.R * out.c2 - poses[i].s2_in_s1.t;
+      chi2 += r.dot(weights[i] * r);
+      sum2 += r.squaredNorm();
+    }
+    out.rms_mm = std::sqrt(sum2 / static_cast<double>(poses.size()));
+    // Scaled by χ²/dof where the poses scatter more than their covariance says.
+    const double dof = 3.0 * static_cast<double>(poses.size()) - (axis ? 5.0 : 6.0);
+    out.covariance = h.inverse() * (pass > 0 ? std::max(1.0, chi2 / dof) : 1.0);
+  }
+  return out;
+}
+
+double worst_sigma(const Eigen::Matrix3d& c) {
+  return std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c).eigenvalues().maxCoeff()));
+}
+
+}  // namespace
+
+JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, const std::vector<PoseSample>& poses,
+                              const std::string& source) {
+  const std::string who = "joint '" + joint.id + "'";
+  if (static_cast<long>(poses.size()) < kMinJointFrames)
+    fail(source, 0, "--joint", who + ": " + std::to_string(poses.size()) + " solved frames in the window, at least " +
+                                   std::to_string(kMinJointFrames) + " needed");
+  JointFit fit;
+  JointKinematics& m = fit.model;
+  m.dof = joint.dof;
+  m.frames = static_cast<long>(poses.size());
+  // The rotations about their mean, as rotation vectors in S1: for a hinge
+  // all along its axis.
+  std::vector<Eigen::Matrix3d> Rs;
+  for (const auto& p : poses) Rs.push_back(p.s2_in_s1.R);
+  const Eigen::Matrix3d mean = mean_rotation(Rs);
+  std::vector<Eigen::Vector3d> w;
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+  for (const auto& R : Rs) {
+    w.push_back(rot_log(R * mean.transpose()));
+    spread += w.back() * w.back().transpose();
+  }
+  spread /= static_cast<double>(w.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(spread);  // ascending
+  const Eigen::Vector3d nominal_c1 = nominal.centre();
+  char buf[256];
+  if (joint.dof == 1) {
+    Eigen::Vector3d a = eig.eigenvectors().col(2);
+    if (a.z() < 0) a = -a;  // SPEC §2: θ turns about +z of S1
+    double lo = 1e9, hi = -1e9, sum2_along = 0, sum2_perp = 0, offset = 0;
+    for (size_t i = 0; i < w.size(); ++i) {
+      const double along = w[i].dot(a);
+      lo = std::min(lo, along);
+      hi = std::max(hi, along);
+      sum2_along += along * along;
+      sum2_perp += (w[i] - along * a).squaredNorm();
+      offset += wrap_deg(hinge_angle_deg(Rs[i]) - rad2deg(along));
+    }
+    fit.range_deg = rad2deg(hi - lo);
+    if (fit.range_deg < kMinHingeRange_deg) {
+      std::snprintf(buf, sizeof buf, "%s: the hinge turned through %.1f° only, at least %.0f° needed to find its axis",
+                    who.c_str(), fit.range_deg, kMinHingeRange_deg);
+      fail(source, 0, "--joint", buf);
+    }
+    const double n = static_cast<double>(w.size());
+    m.axis_s1 = a;
+    // Each perpendicular component's scatter over the turn's RMS, per frame.
+    m.sigma_axis_deg = rad2deg(std::sqrt(sum2_perp / (2.0 * (n - 1))) / std::sqrt(sum2_along));
+    // The model's angle is SPEC §2's θ on average over the motion.
+    m.zero_R = Eigen::AngleAxisd(-deg2rad(offset / n), a).toRotationMatrix() * mean;
+    const CentreSolve c = solve_centres(poses, &a, nominal_c1);
+    m.centre_s1_mm = c.c1;
+    m.centre_s2_mm = c.c2;
+    m.rms_mm = c.rms_mm;
+    m.sigma_centre_mm = worst_sigma(c.covariance.topLeftCorner<3, 3>());
+    fit.axis_off_deg = rad2deg(std::acos(std::clamp(a.z(), -1.0, 1.0)));
+    const Eigen::Vector3d d = nominal_c1 - c.c1;
+    fit.centre_off_mm = (d - d.dot(a) * a).norm();
+  } else {
+    fit.range_deg = rad2deg(std::sqrt(std::max(0.0, eig.eigenvalues()(2))));
+    fit.second_range_deg = rad2deg(std::sqrt(std::max(0.0, eig.eigenvalues()(1))));
+    if (fit.second_range_deg < kMinBallSpread_deg) {
+      std::snprintf(buf, sizeof buf,
+                    "%s: the ball joint turned about one axis only (%.1f° RMS about it, %.1f° about the next; at "
+                    "least %.0f° needed to find its centre): move it in more than one plane",
+                    who.c_str(), fit.range_deg, fit.second_range_deg, kMinBallSpread_deg);
+      fail(source, 0, "--joint", buf);
+    }
+    const CentreSolve c = solve_centres(poses, nullptr, nominal_c1);
+    m.centre_s1_mm = c.c1;
+    m.centre_s2_mm = c.c2;
+    m.rms_mm = c.rms_mm;
+    m.sigma_centre_mm = worst_sigma(c.covariance.topLeftCorner<3, 3>());
+    fit.centre_off_mm = (nominal_c1 - c.c1).norm();
+  }
+  return fit;
+}
+
+std::string describe(const Joint& joint, const JointFit& fit) {
+  const JointKinematics& m = fit.model;
+  char buf[512];
+  if (m.dof == 1)
+    std::snprintf(buf, sizeof buf,
+                  "%s: hinge axis [%.4f %.4f %.4f] ±%.3f° (%.2f° from z of S1), a point on it (%.2f, %.2f, %.2f) mm "
+                  "±%.2f mm (%.2f mm from the nominal axis); turned through %.1f° in %ld frames, poses %.3f mm RMS "
+                  "about the model",
+                  joint.id.c_str(), m.axis_s1.x(), m.axis_s1.y(), m.axis_s1.z(), m.sigma_axis_deg, fit.axis_off_deg,
+                  m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z(), m.sigma_centre_mm, fit.centre_off_mm,
+                  fit.range_deg, m.frames, m.rms_mm);
+  else
+    std::snprintf(buf, sizeof buf,
+                  "%s: ball centre (%.2f, %.2f, %.2f) mm in S1 ±%.2f mm (%.2f mm from the nominal), (%.2f, %.2f, %.2f) "
+                  "mm in S2; turned %.1f°/%.1f° RMS about its two main axes in %ld frames, poses %.3f mm RMS about "
+                  "the model",
+                  joint.id.c_str(), m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z(), m.sigma_centre_mm,
+                  fit.centre_off_mm, m.centre_s2_mm.x(), m.centre_s2_mm.y(), m.centre_s2_mm.z(), fit.range_deg,
+                  fit.second_range_deg, m.frames, m.rms_mm);
+  return buf;
+}
+
+}  // namespace magdot::calibration

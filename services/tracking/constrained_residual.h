@@ -1,0 +1,112 @@
+#pragma once
+// The constrained tracker's cost function: all sensors of one unit under the
+// joint model (joint_model.h), the pose of S2 in S1 a function of the joint's
+// rotation alone (common/kinematics.h JointKinematics): a hinge's angle
+// about its axis, or a ball joint's rotation R0 · exp([ω]×) about its centre.
+// The background is this unit's own (three parameters per unit), or one
+// uniform field E in S1 shared by both units: g1 = E − E1, g2 = R12ᵀ E − E2,
+// E1 and E2 the units' backgrounds at their bias recordings (each unit's
+// readings have its own removed). Jacobians are analytic, through those of
+// joint_model_field (tests/tracking/constrained_residual_test.cpp checks them
+// with Ceres' GradientChecker).
+#include <ceres/cost_function.h>
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "common/geometry.h"
+#include "common/kinematics.h"
+#include "common/rig.h"
+#include "tracking/joint_model.h"
+#include "tracking/weighted_reading.h"
+
+namespace magdot::tracking {
+
+// How the background enters: a unit's own, or the shared field.
+struct BackgroundModel {
+  bool shared = false;
+  Eigen::Vector3d reference_uT = Eigen::Vector3d::Zero();  // shared: this unit's background at its bias recording
+};
+
+// The pose of S2 in S1 for the model's parameters `q` (hinge: the angle in
+// rad; ball: ω, rad), and its derivatives: d_rotation the right increment of
+// R12 per parameter, d_translation that of t12 (mm per rad).
+inline Pose constrained_pose(const JointKinematics& k, const Eigen::Matrix3d& R0, const double* q,
+                             Eigen::Matrix<double, 3, Eigen::Dynamic>* d_rotation = nullptr,
+                             Eigen::Matrix<double, 3, Eigen::Dynamic>* d_translation = nullptr) {
+  if (k.dof == 1) {
+    const Pose p = k.hinge_pose(q[0]);
+    if (d_rotation) *d_rotation = p.R.transpose() * k.axis_s1;                // R(θ+δ) = R exp(δ [Rᵀa]×)
+    if (d_translation) *d_translation = -k.axis_s1.cross(p.R * k.centre_s2_mm);  // t = c1 − R c2
+    return p;
+  }
+  const Eigen::Vector3d w(q[0], q[1], q[2]);
+  const Pose p = k.ball_pose(R0 * rot_vec(w));
+  if (d_rotation || d_translation) {
+    const Eigen::Matrix3d jr = right_jacobian(w);
+    if (d_rotation) *d_rotation = jr;
+    if (d_translation) *d_translation = p.R * skew(k.centre_s2_mm) * jr;
+  }
+  return p;
+}
+
+inline int constrained_parameters(const JointKinematics& k) { return k.dof == 1 ? 1 : 3; }
+
+// Parameters: the joint's (constrained_parameters: 1 or 3) and the field (3,
+// µT: the unit's background, or E). `readings`, `partner` and `model` must
+// outlive the residual.
+class ConstrainedUnitResidual : public ceres::CostFunction {
+ public:
+  ConstrainedUnitResidual(const std::vector<WeightedReading>& readings, const Magnet& partner, double octupole_mm2,
+                          bool on_proximal, const JointKinematics& model, const Eigen::Matrix3d& R0,
+                          BackgroundModel background)
+      : readings_(readings), partner_(partner), octupole_(octupole_mm2), on_proximal_(on_proximal), model_(model),
+        R0_(R0), background_(background) {
+    set_num_residuals(3 * static_cast<int>(readings.size()));
+    *mutable_parameter_block_sizes() = {constrained_parameters(model), 3};
+  }
+
+  bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
+    const int n = constrained_parameters(model_);
+    Eigen::Matrix<double, 3, Eigen::Dynamic> dR(3, n), dt(3, n);
+    const Pose pose = constrained_pose(model_, R0_, x[0], jac ? &dR : nullptr, jac ? &dt : nullptr);
+    const Eigen::Map<const Eigen::Vector3d> field(x[1]);
+    // This unit's background, and its derivatives by the field and by the rotation.
+    Eigen::Vector3d g = field;
+    Eigen::Matrix3d dg_field = Eigen::Matrix3d::Identity(), dg_rotation = Eigen::Matrix3d::Zero();
+    if (background_.shared) {
+      if (on_proximal_) {
+        g = field - background_.reference_uT;
+      } else {
+        const Eigen::Vector3d seen = pose.R.transpose() * field;  // (R exp(δ))ᵀ E = RᵀE + [RᵀE]× δ
+        g = seen - background_.reference_uT;
+        dg_field = pose.R.transpose();
+        dg_rotation = skew(seen);
+      }
+    }
+    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    Eigen::Matrix3d Jr, Jt;
+    for (size_t i = 0; i < readings_.size(); ++i) {
+      const WeightedReading& r = readings_[i];
+      const Eigen::Vector3d b = joint_model_field(partner_, octupole_, on_proximal_, pose, r.sensor_mm,
+                                                  jac ? &Jr : nullptr, jac ? &Jt : nullptr);
+      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} = (b + g - r.b_uT).cwiseProduct(r.inv_sigma);
+      if (!jac) continue;
+      const auto W = r.inv_sigma.asDiagonal();
+      if (jac[0]) Eigen::Map<RowMajor>(jac[0] + 3 * n * i, 3, n) = W * ((Jr + dg_rotation) * dR + Jt * dt);
+      if (jac[1]) Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>{jac[1] + 9 * i} = W * dg_field;
+    }
+    return true;
+  }
+
+ private:
+  const std::vector<WeightedReading>& readings_;
+  const Magnet& partner_;
+  double octupole_;
+  bool on_proximal_;
+  const JointKinematics& model_;
+  Eigen::Matrix3d R0_;
+  BackgroundModel background_;
+};
+
+}  // namespace magdot::tracking

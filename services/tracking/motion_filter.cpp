@@ -1,0 +1,225 @@
+#include "tracking/motion_filter.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "common/error.h"
+#include "common/geometry.h"
+
+namespace magdot::tracking {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// The rate's prior at a start (deg/s): faster than any limb turns.
+constexpr double kStartRate_deg_s = 1000.0;
+
+// A frame's measurement variance of one angle: its σ², raised by the
+// frame's χ²/dof where that says the noise model underestimates it.
+double measurement_variance(double chi2_per_dof, double sigma_deg) {
+  if (!std::isfinite(sigma_deg) || sigma_deg <= 0) return kInf;
+  const double scale = std::isfinite(chi2_per_dof) ? std::max(1.0, chi2_per_dof) : 1.0;
+  return sigma_deg * sigma_deg * scale;
+}
+
+bool restarted(uint32_t quality) { return (quality & kQualityRestarted) != 0; }
+
+}  // namespace
+
+SmoothingOptions parse_smoothing(const std::string& option, const std::string& value) {
+  SmoothingOptions o;
+  if (value == "none") return o;
+  if (value == "causal") {
+    o.mode = Smoothing::kCausal;
+  } else if (value == "full") {
+    o.mode = Smoothing::kFull;
+  } else if (value.rfind("lag:", 0) == 0) {
+    o.mode = Smoothing::kLag;
+    char* end = nullptr;
+    const std::string s = value.substr(4);
+    o.lag_s = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0' || !std::isfinite(o.lag_s) || o.lag_s <= 0)
+      fail("", 0, option, "'" + value + "': the lag must be a number of seconds > 0, as in lag:0.5");
+  } else {
+    fail("", 0, option, "'" + value + "' is not none, causal, lag:SECONDS or full");
+  }
+  return o;
+}
+
+std::string smoothing_name(const SmoothingOptions& o) {
+  switch (o.mode) {
+    case Smoothing::kNone: return "none";
+    case Smoothing::kCausal: return "causal";
+    case Smoothing::kFull: return "full";
+    case Smoothing::kLag: break;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "lag:%g", o.lag_s);
+  return buf;
+}
+
+double AngleTrack::out(double x) const { return circular_ ? wrap_deg(x) : x; }
+
+double AngleTrack::update(double t_s, double z, double r, bool restart, bool* downweighted) {
+  if (downweighted) *downweighted = false;
+  Step s;
+  const double dt = t_s - t_last_;
+  const bool live = any_ && std::isfinite(last_.p(0, 0));
+  double ll = 0.0;
+  if (!live || restart || dt <= 0 || dt > kMaxGap_s) {
+    s.start = true;
+    s.x << z, 0.0;
+    s.p << r, 0.0, 0.0, kStartRate_deg_s * kStartRate_deg_s;
+    if (!std::isfinite(r)) s.p.setConstant(std::numeric_limits<double>::quiet_NaN());
+    s.x_pred = s.x;
+    s.p_pred = s.p;
+  } else {
+    s.start = false;
+    s.dt = dt;
+    Eigen::Matrix2d f;
+    f << 1.0, dt, 0.0, 1.0;
+    Eigen::Matrix2d q;
+    q << dt * dt * dt / 3.0, dt * dt / 2.0, dt * dt / 2.0, dt;
+    s.x_pred = f * last_.x;
+    s.p_pred = f * last_.p * f.transpose() + q_ * q;
+    s.x = s.x_pred;
+    s.p = s.p_pred;
+    if (std::isfinite(r)) {
+      const double y = circular_ ? wrap_deg(z - s.x_pred(0)) : z - s.x_pred(0);
+      double var = s.p_pred(0, 0) + r;
+      if (y * y > kGate * kGate * var) {
+        var = y * y / (kGate * kGate);  // the innovation now lies at the gate
+        if (downweighted) *downweighted = true;
+      }
+      const Eigen::Vector2d k = s.p_pred.col(0) / var;
+      s.x = s.x_pred + k * y;
+      s.p = s.p_pred - k * k.transpose() * var;
+      ll = -0.5 * (std::log(2.0 * M_PI * var) + y * y / var);
+    }
+  }
+  any_ = true;
+  t_last_ = t_s;
+  last_ = s;
+  steps_.push_back(s);
+  return ll;
+}
+
+std::pair<double, double> AngleTrack::filtered() const { return {out(last_.x(0)), last_.p(0, 0)}; }
+
+std::vector<std::pair<double, double>> AngleTrack::smoothed(size_t count) const {
+  std::vector<std::pair<double, double>> r(std::min(count, steps_.size()));
+  if (r.empty()) return r;
+  size_t k = steps_.size() - 1;
+  Eigen::Vector2d xs = steps_[k].x;
+  Eigen::Matrix2d ps = steps_[k].p;
+  for (;; --k) {
+    if (k < r.size()) r[k] = {out(xs(0)), ps(0, 0)};
+    if (k == 0) break;
+    const Step& next = steps_[k];
+    const Step& here = steps_[k - 1];
+    if (next.start || !next.p_pred.allFinite()) {  // a segment ends at k - 1
+      xs = here.x;
+      ps = here.p;
+      continue;
+    }
+    Eigen::Matrix2d f;
+    f << 1.0, next.dt, 0.0, 1.0;
+    const Eigen::Matrix2d c = here.p * f.transpose() * next.p_pred.inverse();
+    xs = here.x + c * (xs - next.x_pred);
+    ps = here.p + c * (ps - next.p_pred) * c.transpose();
+  }
+  return r;
+}
+
+JointSmoother::JointSmoother(int dof, const SmoothingOptions& options, Emit emit)
+    : dof_(dof), o_(options), emit_(std::move(emit)), theta_(options.motion_noise, false),
+      phi_(options.motion_noise, true) {
+  if (!(o_.motion_noise > 0) || !std::isfinite(o_.motion_noise))
+    fail("", 0, "--motion-noise", "a live filter needs a motion noise > 0 (deg^2/s^3)");
+}
+
+void JointSmoother::push(double t_s, const JointEstimate& e) {
+  bool dw_theta = false, dw_phi = false;
+  theta_.update(t_s, e.angles.theta_deg, measurement_variance(e.chi2_per_dof, e.sigma.sigma_theta_deg),
+                restarted(e.quality), &dw_theta);
+  if (dof_ == 2)
+    phi_.update(t_s, e.angles.phi_deg, measurement_variance(e.chi2_per_dof, e.sigma.sigma_phi_deg),
+                restarted(e.quality), &dw_phi);
+  if (dw_theta || dw_phi) ++downweighted_;
+  waiting_.emplace_back(t_s, e);
+  if (o_.mode == Smoothing::kCausal) {
+    JointEstimate out = e;
+    const auto [th, vth] = theta_.filtered();
+    out.angles.theta_deg = th;
+    out.sigma.sigma_theta_deg = std::sqrt(vth);
+    if (dof_ == 2) {
+      const auto [ph, vph] = phi_.filtered();
+      out.angles.phi_deg = ph;
+      out.sigma.sigma_phi_deg = std::sqrt(vph);
+    }
+    waiting_.clear();
+    theta_.drop_front(theta_.held());
+    phi_.drop_front(phi_.held());
+    emit_(t_s, out);
+  } else if (o_.mode == Smoothing::kLag) {
+    size_t due = 0;
+    while (due < waiting_.size() && waiting_[due].first <= t_s - o_.lag_s) ++due;
+    if (due) emit_front(due);
+  }
+}
+
+void JointSmoother::finish() {
+  if (!waiting_.empty()) emit_front(waiting_.size());
+}
+
+void JointSmoother::emit_front(size_t count) {
+  const auto th = theta_.smoothed(count);
+  const auto ph = dof_ == 2 ? phi_.smoothed(count) : std::vector<std::pair<double, double>>();
+  for (size_t i = 0; i < count; ++i) {
+    JointEstimate out = waiting_[i].second;
+    out.angles.theta_deg = th[i].first;
+    out.sigma.sigma_theta_deg = std::sqrt(th[i].second);
+    if (dof_ == 2) {
+      out.angles.phi_deg = ph[i].first;
+      out.sigma.sigma_phi_deg = std::sqrt(ph[i].second);
+    }
+    emit_(waiting_[i].first, out);
+  }
+  waiting_.erase(waiting_.begin(), waiting_.begin() + static_cast<long>(count));
+  theta_.drop_front(count);
+  if (dof_ == 2) phi_.drop_front(count);
+}
+
+double estimate_motion_noise(const std::vector<AngleMeasurement>& rows, int dof) {
+  if (rows.size() < 3) return kHumanMotionNoise;
+  constexpr double kFrom = -1.0, kTo = 8.0, kStep = 0.125;
+  auto log_likelihood = [&](double log_q) {
+    AngleTrack theta(std::pow(10.0, log_q), false), phi(std::pow(10.0, log_q), true);
+    double ll = 0.0;
+    for (const auto& m : rows) {
+      ll += theta.update(m.t_s, m.angles.theta_deg, measurement_variance(m.chi2_per_dof, m.sigma_theta_deg),
+                         restarted(m.quality));
+      theta.drop_front(1);
+      if (dof == 2) {
+        ll += phi.update(m.t_s, m.angles.phi_deg, measurement_variance(m.chi2_per_dof, m.sigma_phi_deg),
+                         restarted(m.quality));
+        phi.drop_front(1);
+      }
+    }
+    return ll;
+  };
+  std::vector<double> ll;
+  for (double g = kFrom; g <= kTo + 1e-9; g += kStep) ll.push_back(log_likelihood(g));
+  const size_t best = static_cast<size_t>(std::max_element(ll.begin(), ll.end()) - ll.begin());
+  double g = kFrom + kStep * static_cast<double>(best);
+  if (best > 0 && best + 1 < ll.size()) {
+    const double a = ll[best - 1], b = ll[best], c = ll[best + 1];
+    const double curvature = a - 2.0 * b + c;
+    if (curvature < 0) g += kStep * 0.5 * (a - c) / curvature;
+  }
+  return std::pow(10.0, g);
+}
+
+}  // namespace magdot::tracking

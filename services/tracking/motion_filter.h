@@ -1,0 +1,116 @@
+#pragma once
+// Motion filtering of a joint's angles over time. Each angle is a
+// constant-velocity track whose acceleration is white noise of power spectral
+// density q (deg²/s³): the motion prior. Each frame's angle is a measurement
+// whose variance is its per-frame σ², scaled up by the frame's χ²/dof when
+// that exceeds 1. An innovation beyond kGate σ is down-weighted (its variance
+// raised until it lies at kGate σ), not averaged in.
+//  - causal: the Kalman filter (no latency added);
+//  - lag:L: the fixed-lag smoother, each row from the frames up to L s later;
+//  - full: the Rauch–Tung–Striebel smoother over the whole recording.
+// The σ written is the posterior's. Fed the per-frame Cramér-Rao bound as σ,
+// the same recursions give the Bayesian Cramér-Rao bound of the prior: the
+// model is linear and Gaussian, so the posterior covariance is that bound.
+#include <Eigen/Core>
+#include <deque>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tracking/joint_tracker.h"
+
+namespace magdot::tracking {
+
+enum class Smoothing { kNone, kCausal, kLag, kFull };
+
+// q for human limb motion (deg²/s³): white acceleration of this density has
+// an RMS of about 2000 deg/s² over the 0–10 Hz band of gait (a running knee).
+constexpr double kHumanMotionNoise = 4.0e5;
+// Innovations beyond this many σ are down-weighted.
+constexpr double kGate = 3.0;
+// A gap in a track longer than this (s) starts it afresh.
+constexpr double kMaxGap_s = 1.0;
+
+struct SmoothingOptions {
+  Smoothing mode = Smoothing::kNone;
+  double lag_s = 0.0;  // kLag
+  // q (deg²/s³); 0 asks for its maximum-likelihood estimate from the whole
+  // recording, per joint (offline only).
+  double motion_noise = kHumanMotionNoise;
+};
+
+// "none", "causal", "lag:SECONDS" or "full"; throws Error naming `option`.
+SmoothingOptions parse_smoothing(const std::string& option, const std::string& value);
+std::string smoothing_name(const SmoothingOptions& o);
+
+// One angle's constant-velocity track (state: angle in deg, rate in deg/s).
+// `circular` angles (φ) take innovations modulo 360°.
+class AngleTrack {
+ public:
+  struct Step {
+    double dt = 0;       // since the previous step; a fresh start has none
+    bool start = true;   // the track (re)started here
+    Eigen::Vector2d x_pred = Eigen::Vector2d::Zero(), x = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d p_pred = Eigen::Matrix2d::Zero(), p = Eigen::Matrix2d::Zero();
+  };
+  AngleTrack(double q, bool circular) : q_(q), circular_(circular) {}
+  // A measurement z of variance r at t_s (r not finite: none, a prediction
+  // only). Returns its log-likelihood under the track (0 for a start or a
+  // prediction); `downweighted` tells whether the gate raised r.
+  double update(double t_s, double z, double r, bool restart, bool* downweighted = nullptr);
+  // The smoothed (angle, variance) of the first `count` steps held, from all
+  // steps held (Rauch–Tung–Striebel, each segment on its own).
+  std::vector<std::pair<double, double>> smoothed(size_t count) const;
+  // The filtered (angle, variance) of the newest step.
+  std::pair<double, double> filtered() const;
+  void drop_front(size_t n) { steps_.erase(steps_.begin(), steps_.begin() + static_cast<long>(n)); }
+  size_t held() const { return steps_.size(); }
+
+ private:
+  double out(double x) const;
+  double q_;
+  bool circular_;
+  double t_last_ = 0;
+  bool any_ = false;
+  Step last_;               // the newest step: what the next one follows
+  std::deque<Step> steps_;  // the steps held for smoothing
+};
+
+// A joint's estimates through the filter of `options`: each estimate goes
+// to `emit` with its angles and σ replaced by the posterior's, at once
+// (causal), L s of frame time later (lag) or at finish (full). Rows keep
+// their order; nothing is dropped.
+class JointSmoother {
+ public:
+  using Emit = std::function<void(double t_s, const JointEstimate&)>;
+  JointSmoother(int dof, const SmoothingOptions& options, Emit emit);
+  void push(double t_s, const JointEstimate& e);
+  // Emits what waits, smoothed from the frames so far; the track goes on.
+  void finish();
+  long downweighted() const { return downweighted_; }
+
+ private:
+  void emit_front(size_t count);
+  int dof_;
+  SmoothingOptions o_;
+  Emit emit_;
+  AngleTrack theta_, phi_;
+  std::deque<std::pair<double, JointEstimate>> waiting_;
+  long downweighted_ = 0;
+};
+
+// What the filter reads of an estimate.
+struct AngleMeasurement {
+  double t_s = 0;
+  Angles angles;
+  double sigma_theta_deg = 0, sigma_phi_deg = 0, chi2_per_dof = 0;
+  uint32_t quality = kQualityOk;
+};
+
+// The maximum-likelihood q (deg²/s³) of a joint's estimates in time order:
+// the innovations' likelihood over q from 1e-1 to 1e8, on a grid of eighth
+// decades refined by a parabola through the best three.
+double estimate_motion_noise(const std::vector<AngleMeasurement>& rows, int dof);
+
+}  // namespace magdot::tracking

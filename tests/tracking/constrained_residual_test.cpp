@@ -1,0 +1,81 @@
+// The constrained tracker's cost function: its analytic Jacobians (the pose
+// through the hinge's axis or the ball's centre, and the shared field turned
+// into S2) against central differences (Ceres' GradientChecker), on either
+// unit, for a hinge and a ball joint, with a unit's own background and with
+// the shared field.
+#include "tracking/constrained_residual.h"
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+#include "tracking/residual_check.h"
+
+namespace magdot::tracking {
+namespace {
+
+struct Case {
+  int dof;
+  bool on_proximal;
+  bool shared;
+};
+
+JointKinematics kinematics(int dof) {
+  JointKinematics k;
+  k.dof = dof;
+  k.axis_s1 = Eigen::Vector3d(0.05, -0.03, 1.0).normalized();
+  k.zero_R = rot_z(181.0) * rot_x(2.0);
+  k.centre_s1_mm = Eigen::Vector3d(-25.0, 18.0, dof == 1 ? 0.5 : -25.0);
+  k.centre_s2_mm = Eigen::Vector3d(-24.0, 17.5, dof == 1 ? 1.0 : -24.0);
+  return k;
+}
+
+class ConstrainedResidualJacobians : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ConstrainedResidualJacobians, AgreeWithCentralDifferences) {
+  const Case c = GetParam();
+  const Rig rig = load_rig(magdot::test::source_path("config/rigs/elbow.yaml"));
+  const Unit& side = rig.units[c.on_proximal ? 0 : 1];
+  const Magnet& partner = rig.units[c.on_proximal ? 1 : 0].magnet;
+  const auto readings = test::readings_of(side);
+  const JointKinematics k = kinematics(c.dof);
+  BackgroundModel bg;
+  bg.shared = c.shared;
+  bg.reference_uT = Eigen::Vector3d(12.0, -30.0, 21.0);
+  const Eigen::Matrix3d R0 = rot_z(150.0) * rot_x(10.0) * rot_y(7.0);
+  const ConstrainedUnitResidual f(readings, partner, partner.octupole_mm2(), c.on_proximal, k, R0, bg);
+  const double q[3] = {c.dof == 1 ? 0.9 : 0.12, -0.2, 0.07}, field[3] = {-14.0, 8.0, 33.0};
+  EXPECT_TRUE(test::jacobians_agree(f, {q, field}));
+  EXPECT_FALSE(test::jacobians_agree(test::SpoiledJacobians(f), {q, field})) << "the check cannot fail";
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ConstrainedResidualJacobians,
+                         ::testing::Values(Case{1, true, false}, Case{1, false, false}, Case{1, true, true},
+                                           Case{1, false, true}, Case{2, true, false}, Case{2, false, false},
+                                           Case{2, true, true}, Case{2, false, true}),
+                         [](const auto& info) {
+                           return std::string(info.param.dof == 1 ? "Hinge" : "Ball") +
+                                  (info.param.on_proximal ? "Proximal" : "Distal") +
+                                  (info.param.shared ? "SharedField" : "OwnBackground");
+                         });
+
+// The model's pose keeps the centre where it is in both frames, and a
+// hinge's axis too.
+TEST(ConstrainedPose, KeepsTheCentreAndTheAxisFixedInBothFrames) {
+  for (int dof : {1, 2}) {
+    const JointKinematics k = kinematics(dof);
+    const Eigen::Matrix3d R0 = rot_z(150.0) * rot_x(10.0);
+    for (double a : {-1.0, 0.3, 2.0}) {
+      const double q[3] = {a, 0.5 * a, -0.2 * a};
+      const Pose p = constrained_pose(k, R0, q);
+      EXPECT_LT((p.apply(k.centre_s2_mm) - k.centre_s1_mm).norm(), 1e-9);
+      if (dof == 1) {
+        const Pose p0 = k.hinge_pose(0.0);
+        EXPECT_LT((p.R * (p0.R.transpose() * k.axis_s1) - k.axis_s1).norm(), 1e-12);
+        EXPECT_NEAR(rot_log(p.R * k.zero_R.transpose()).dot(k.axis_s1), a, 1e-12);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace magdot::tracking
