@@ -31,6 +31,8 @@ magdot_test(common_test
 magdot_test(idl_test SOURCES idl/idl_roundtrip_test.cpp LIBS magdot_idl)
 magdot_test(cli_test SOURCES integration/cli_test.cpp LIBS magdot_common LABELS integration)
 add_dependencies(cli_test magdot)
+magdot_test(joint_model_test SOURCES integration/joint_model_test.cpp LIBS magdot_common LABELS integration accuracy)
+add_dependencies(joint_model_test magdot)
 magdot_test(sdk_test SOURCES integration/sdk_test.cpp LIBS magdot_tracking LABELS integration DDS)
 add_dependencies(sdk_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model magdot_client)
 magdot_test(dependency_test SOURCES integration/dependency_test.cpp LIBS magdot_common LABELS integration)

@@ -66,16 +66,9 @@ double AngleTrack::update(double t_s, double z, double r, bool restart, bool* do
   if (downweighted) *downweighted = false;
   Step s;
   const double dt = t_s - t_last_;
-  const bool live = any_ && std::isfinite(last_.p(0, 0));
+  bool start = !any_ || !std::isfinite(last_.p(0, 0)) || restart || dt <= 0 || dt > kMaxGap_s;
   double ll = 0.0;
-  if (!live || restart || dt <= 0 || dt > kMaxGap_s) {
-    s.start = true;
-    s.x << z, 0.0;
-    s.p << r, 0.0, 0.0, kStartRate_deg_s * kStartRate_deg_s;
-    if (!std::isfinite(r)) s.p.setConstant(std::numeric_limits<double>::quiet_NaN());
-    s.x_pred = s.x;
-    s.p_pred = s.p;
-  } else {
+  if (!start) {
     s.start = false;
     s.dt = dt;
     Eigen::Matrix2d f;
@@ -90,14 +83,28 @@ double AngleTrack::update(double t_s, double z, double r, bool restart, bool* do
       const double y = circular_ ? wrap_deg(z - s.x_pred(0)) : z - s.x_pred(0);
       double var = s.p_pred(0, 0) + r;
       if (y * y > kGate * kGate * var) {
-        var = y * y / (kGate * kGate);  // the innovation now lies at the gate
-        if (downweighted) *downweighted = true;
+        if (++gated_run_ >= kMaxGatedRun) start = true;  // the angle jumped: follow it
+        var = y * y / (kGate * kGate);                   // the innovation now lies at the gate
+        if (downweighted) *downweighted = !start;
+      } else {
+        gated_run_ = 0;
       }
-      const Eigen::Vector2d k = s.p_pred.col(0) / var;
-      s.x = s.x_pred + k * y;
-      s.p = s.p_pred - k * k.transpose() * var;
-      ll = -0.5 * (std::log(2.0 * M_PI * var) + y * y / var);
+      if (!start) {
+        const Eigen::Vector2d k = s.p_pred.col(0) / var;
+        s.x = s.x_pred + k * y;
+        s.p = s.p_pred - k * k.transpose() * var;
+        ll = -0.5 * (std::log(2.0 * M_PI * var) + y * y / var);
+      }
     }
+  }
+  if (start) {
+    gated_run_ = 0;
+    s = Step{};
+    s.x << z, 0.0;
+    s.p << r, 0.0, 0.0, kStartRate_deg_s * kStartRate_deg_s;
+    if (!std::isfinite(r)) s.p.setConstant(std::numeric_limits<double>::quiet_NaN());
+    s.x_pred = s.x;
+    s.p_pred = s.p;
   }
   any_ = true;
   t_last_ = t_s;

@@ -8,7 +8,8 @@
 //  - causal: the Kalman filter (no latency added);
 //  - lag:L: the fixed-lag smoother, each row from the frames up to L s later;
 //  - full: the Rauch–Tung–Striebel smoother over the whole recording.
-// The σ written is the posterior's. Fed the per-frame Cramér-Rao bound as σ,
+// kMaxGatedRun such innovations in a row start the track afresh at the
+// measurement. The σ written is the posterior's. Fed the per-frame Cramér-Rao bound as σ,
 // the same recursions give the Bayesian Cramér-Rao bound of the prior: the
 // model is linear and Gaussian, so the posterior covariance is that bound.
 #include <Eigen/Core>
@@ -31,6 +32,10 @@ constexpr double kHumanMotionNoise = 4.0e5;
 constexpr double kGate = 3.0;
 // A gap in a track longer than this (s) starts it afresh.
 constexpr double kMaxGap_s = 1.0;
+// So does a run of this many innovations in a row beyond the gate: the
+// angle jumped (a restart, a motion the prior does not allow), and the
+// track follows it rather than down-weighting it for ever.
+constexpr int kMaxGatedRun = 3;
 
 struct SmoothingOptions {
   Smoothing mode = Smoothing::kNone;
@@ -73,6 +78,7 @@ class AngleTrack {
   bool circular_;
   double t_last_ = 0;
   bool any_ = false;
+  int gated_run_ = 0;  // innovations beyond the gate in a row
   Step last_;               // the newest step: what the next one follows
   std::deque<Step> steps_;  // the steps held for smoothing
 };

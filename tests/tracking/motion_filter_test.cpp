@@ -191,6 +191,25 @@ TEST(MotionFilter, AnOutlierIsDownWeightedNotAveragedIn) {
   }
 }
 
+TEST(MotionFilter, AJumpIsFollowedAfterAFewFramesBeyondTheGate) {
+  for (bool circular : {false, true}) {
+    std::vector<double> out;
+    JointSmoother f(circular ? 2 : 1, mode(Smoothing::kCausal, kQ), [&](double, const JointEstimate& e) {
+      out.push_back(circular ? e.angles.phi_deg : e.angles.theta_deg);
+    });
+    for (int k = 0; k < 200; ++k) {
+      const double a = k < 100 ? 170.0 : -110.0;  // 80° on across the wrap for φ
+      JointEstimate e = measured(circular ? 45.0 : a, kSigma);
+      e.angles.phi_deg = a;
+      e.sigma.sigma_phi_deg = kSigma;
+      f.push(k * 0.01, e);
+    }
+    EXPECT_EQ(f.downweighted(), kMaxGatedRun - 1);
+    for (int k = 100 + kMaxGatedRun - 1; k < 200; ++k)
+      EXPECT_NEAR(circular ? wrap_deg(out[k] + 110.0) : out[k] + 110.0, 0.0, 1e-6) << k;
+  }
+}
+
 TEST(MotionFilter, AFlaggedFramesLargeChiSquareWidensItsMeasurement) {
   // One frame at 20° off with χ²/dof 100: its variance is 100 σ², so it
   // moves the estimate by about a hundredth of what an honest one would.

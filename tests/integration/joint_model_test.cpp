@@ -1,0 +1,109 @@
+// Beyond the per-frame bound, end to end with the tool: the elbow sweep
+// simulated and calibrated like the main job, the joint calibrated from its
+// first 15 s (`magdot calibrate joint`), then replayed with the joint model
+// and each motion filter, against the truth and against the bound of each
+// estimator's own model (`magdot crlb --model … --smooth …`).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "support/test_support.h"
+
+namespace magdot {
+namespace {
+
+// The figure in `column` (from 1) of the first data row of a table.
+double figure(const std::string& table, int column) {
+  std::istringstream in(table);
+  std::string line;
+  std::getline(in, line);  // the header
+  std::getline(in, line);
+  std::istringstream row(line);
+  std::string field;
+  for (int c = 0; c < column; ++c) row >> field;
+  return std::stod(field);
+}
+
+struct Replayed {
+  double rmse, within_2sigma;
+  std::string motion_noise;  // of the filter, as replay printed it
+};
+
+Replayed replay(const test::CalibratedSession& s, const std::string& model, const std::string& smooth) {
+  const std::string out = s.dir + "/" + model + "-" + smooth + ".csv";
+  const auto r = test::run_magdot({"replay", "--rig", s.rig, "--cal", s.cal, "--input", s.session, "--model", model,
+                                   "--smooth", smooth, "--out", out});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  Replayed run{};
+  const size_t at = r.out.find("motion noise ");
+  if (at != std::string::npos) run.motion_noise = r.out.substr(at + 13, r.out.find(' ', at + 13) - at - 13);
+  const auto e = test::run_magdot({"eval", "--truth", s.truth, "--angles", out, "--skip", "15"});
+  EXPECT_EQ(e.exit_code, 0) << e.err;
+  run.rmse = figure(e.out, 4);
+  run.within_2sigma = std::stod(e.out.substr(e.out.rfind(' ', e.out.rfind('%')) + 1)) / 100.0;
+  std::printf("%s %s: rmse %.3f°, within 2σ %.1f%%%s\n", model.c_str(), smooth.c_str(), run.rmse,
+              100 * run.within_2sigma, run.motion_noise.empty() ? "" : (", q " + run.motion_noise).c_str());
+  return run;
+}
+
+double bound(const test::CalibratedSession& s, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"crlb", "--rig", s.rig, "--scenario", s.scenario};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = test::run_magdot(args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return figure(r.out, 3);
+}
+
+TEST(JointModel, TheCalibratedHingeAndTheSmootherGoBeyondTheFreeBound) {
+  const auto s = test::simulate_and_calibrate("joint_model_elbow", "config/rigs/elbow.yaml",
+                                              test::read_file(test::source_path("config/scenarios/elbow_sweep.yaml")));
+  const auto cal = test::run_magdot({"calibrate", "joint", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
+                                     "--joint", "elbow", "--to", "15", "--out", s.cal});
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+  std::printf("%s", cal.out.c_str());
+  const double free_bound = bound(s, {"--model", "free"});
+  const double field_bound = bound(s, {"--model", "joint+field"});
+  const Replayed free = replay(s, "free", "none");
+  const Replayed joint = replay(s, "joint", "none");
+  const Replayed causal = replay(s, "joint", "causal");
+  const Replayed full = replay(s, "joint", "full");
+  const double causal_bound = bound(s, {"--model", "joint+field", "--smooth", "causal", "--motion-noise", causal.motion_noise});
+  const double full_bound = bound(s, {"--model", "joint+field", "--smooth", "full", "--motion-noise", full.motion_noise});
+  std::printf("bounds: free %.3f, joint+field %.3f, causal %.3f, full %.3f\n", free_bound, field_bound, causal_bound,
+              full_bound);
+  EXPECT_LT(free.rmse, 1.15 * free_bound);
+  // The joint model's per-frame solve reaches its own bound.
+  EXPECT_LT(joint.rmse, 1.15 * field_bound);
+  EXPECT_LT(joint.rmse, free.rmse);
+  // The filters beyond the free per-frame bound, and within reach of their own.
+  EXPECT_LT(causal.rmse, 0.85 * free_bound);
+  EXPECT_LT(full.rmse, 0.6 * free_bound);
+  EXPECT_LT(causal.rmse, 1.15 * causal_bound);
+  EXPECT_LT(full.rmse, 1.15 * full_bound);
+  // σ stays honest: the per-frame bound and the filter's posterior.
+  for (const Replayed* r : {&joint, &causal}) {
+    EXPECT_GT(r->within_2sigma, 0.90);
+    EXPECT_LT(r->within_2sigma, 0.99);
+  }
+}
+
+TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {
+  // The elbow held still for 6 s, then swept once: its first 5 s do not turn it.
+  const auto s = test::simulate_and_calibrate("joint_model_refused", "config/rigs/elbow.yaml",
+                                              "seed: 3\nrate_hz: 16\nmotions:\n  elbow:\n"
+                                              "    - hold: {theta_deg: 40, duration_s: 6}\n"
+                                              "    - sweep: {from_deg: 0, to_deg: 120, period_s: 10, cycles: 1}\n"
+                                              "temperature: {profile: constant, value_C: 35}\n");
+  const auto r = test::run_magdot({"calibrate", "joint", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
+                                   "--joint", "elbow", "--to", "5", "--out", s.dir + "/refused.yaml"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("joint 'elbow': the hinge turned through"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--joint"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(std::ifstream(s.dir + "/refused.yaml").good());
+}
+
+}  // namespace
+}  // namespace magdot
