@@ -76,6 +76,83 @@ done
   echo "elbow_skin is evaluated after its calibration holds (from 14 s); its bound is over the"
   echo "whole session, and the skin scale (< 1) also shrinks the noise, so its ratio can fall below 1."
 } >> "$out.tmp"
+# Beyond the per-frame bound: each joint calibrated from a free motion
+# (the first 15 s, or the whole session where they do not excite it),
+# then the joint model per frame and through the motion filters.
+# rig scenario joint calibration-window
+beyond=(
+  "elbow elbow_sweep elbow 15"
+  "knee knee_gait knee 15"
+  "shoulder shoulder_random shoulder -"
+  "elbow elbow_sweep_real elbow 15"
+  "knee knee_gait_real knee 15"
+  "shoulder shoulder_random_real shoulder 15"
+)
+bound_of() {  # crlb output → "theta[/phi]" RMS bound
+  awk 'NR == 2 {printf "%.3f", $3; if ($5 != "-") printf "/%.3f", $5}' "$1"
+}
+within() {  # eval output → "theta[/phi]" fraction within 2σ
+  awk 'NR>1 {v = v (v == "" ? "" : "/") $8} END {print v}' "$1"
+}
+ratio() {  # "a[/b]" over "c[/d]"
+  awk -v a="$1" -v b="$2" 'BEGIN {n = split(a, x, "/"); split(b, y, "/");
+    for (i = 1; i <= n; i++) printf "%s%.2f", (i > 1 ? "/" : ""), x[i] / y[i]}'
+}
+{
+  echo
+  echo "## Beyond the per-frame bound"
+  echo
+  echo "Each joint calibrated from a free motion (\`magdot calibrate joint\`, thermal, iron and bias"
+  echo "first: the first 15 s of the session, or all of it where those 15 s do not excite the"
+  echo "joint), then replayed with the free solve and with the joint model (\`--model joint\`:"
+  echo "the joint's rotation and one shared field), per frame and through the motion filters"
+  echo "(\`--smooth causal\` and \`full\`, the motion noise each joint's maximum-likelihood"
+  echo "value), evaluated after the first 15 s. Bounds of \`magdot crlb\`: the free per-frame"
+  echo "solve (free), the joint's kinematics known (joint), and with one field (joint+field);"
+  echo "the filters' own bound is \`crlb --model joint+field --smooth ... --motion-noise Q\`"
+  echo "with replay's Q. The \`_real\` scenarios draw each magnet within its tolerances (3 %"
+  echo "moment, 2° direction, 0.3 mm position); the tracker still assumes the rig's magnets."
+  echo
+  echo "| scenario | free bound | free | joint bound | joint+field bound | joint model | causal (bound) | full (bound) | causal / free bound | full / free bound | within 2σ: joint, causal, full |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+} >> "$out.tmp"
+for c in "${beyond[@]}"; do
+  read -r rig sc joint win <<<"$c"
+  r="$root/config/rigs/$rig.yaml"; s="$root/config/scenarios/$sc.yaml"; d="$work/beyond-$sc"
+  echo "==> beyond: $sc" >&2
+  "$magdot" simulate --rig "$r" --scenario "$s" --out "$d" >/dev/null
+  "$magdot" calibrate thermal --rig "$r" --input "$d/thermal.csv" --out "$d/cal.yaml" >/dev/null
+  "$magdot" calibrate iron --rig "$r" --input "$d/iron.csv" --cal "$d/cal.yaml" --out "$d/cal.yaml" >/dev/null
+  "$magdot" calibrate bias --rig "$r" --input "$d/bias.csv" --cal "$d/cal.yaml" --out "$d/cal.yaml" >/dev/null
+  window=(); [ "$win" != - ] && window=(--to "$win")
+  "$magdot" calibrate joint --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
+    "${window[@]}" --out "$d/cal.yaml" >&2
+  declare -A q=()
+  for run in free:none joint:none joint:causal joint:full; do
+    m=${run%%:*}; f=${run##*:}
+    "$magdot" replay --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --model "$m" --smooth "$f" \
+      --out "$d/$m-$f.csv" > "$d/$m-$f.out"
+    "$magdot" eval --truth "$d/truth.csv" --angles "$d/$m-$f.csv" --skip 15 > "$d/$m-$f.eval"
+    q[$f]=$(sed -n 's/.*motion noise \([0-9.e+-]*\).*/\1/p' "$d/$m-$f.out")
+  done
+  for b in free joint joint+field; do "$magdot" crlb --rig "$r" --scenario "$s" --model "$b" > "$d/crlb-$b.txt"; done
+  for f in causal full; do
+    "$magdot" crlb --rig "$r" --scenario "$s" --model joint+field --smooth "$f" --motion-noise "${q[$f]}" > "$d/crlb-$f.txt"
+  done
+  fb=$(bound_of "$d/crlb-free.txt"); causal=$(rmse "$d/joint-causal.eval"); full=$(rmse "$d/joint-full.eval")
+  echo "| $sc | $fb | $(rmse "$d/free-none.eval") | $(bound_of "$d/crlb-joint.txt") | $(bound_of "$d/crlb-joint+field.txt") |" \
+       "$(rmse "$d/joint-none.eval") | $causal ($(bound_of "$d/crlb-causal.txt")) | $full ($(bound_of "$d/crlb-full.txt")) |" \
+       "$(ratio "$causal" "$fb") | $(ratio "$full" "$fb") |" \
+       "$(within "$d/joint-none.eval"), $(within "$d/joint-causal.eval"), $(within "$d/joint-full.eval") |" >> "$out.tmp"
+done
+{
+  echo
+  echo "The joint+field bound is that of a 2-DoF ball joint whose twist is known; the ball"
+  echo "model (\`calibrate joint\`) knows only its centre and solves all three rotations, so the"
+  echo "shoulder's joint-model figures sit between the free and the joint bounds. A filter's"
+  echo "bound holds for motion drawn from its prior (white angular acceleration); motion"
+  echo "smoother than that (the sweeps) lets the filter beat it, and its σ is then cautious."
+} >> "$out.tmp"
 {
   echo
   echo "## Figures"

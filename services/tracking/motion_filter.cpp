@@ -13,8 +13,9 @@ namespace magdot::tracking {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// The rate's prior at a start (deg/s): faster than any limb turns.
-constexpr double kStartRate_deg_s = 1000.0;
+// A circular track (φ) turning more than this between frames (deg) may have
+// locked onto an alias of its angle (modulo 360°): it starts afresh.
+constexpr double kMaxCircularStep_deg = 90.0;
 
 // A frame's measurement variance of one angle: its σ², raised by the
 // frame's χ²/dof where that says the noise model underestimates it.
@@ -81,19 +82,19 @@ double AngleTrack::update(double t_s, double z, double r, bool restart, bool* do
     s.p = s.p_pred;
     if (std::isfinite(r)) {
       const double y = circular_ ? wrap_deg(z - s.x_pred(0)) : z - s.x_pred(0);
-      double var = s.p_pred(0, 0) + r;
-      if (y * y > kGate * kGate * var) {
-        if (++gated_run_ >= kMaxGatedRun) start = true;  // the angle jumped: follow it
-        var = y * y / (kGate * kGate);                   // the innovation now lies at the gate
-        if (downweighted) *downweighted = !start;
-      } else {
-        gated_run_ = 0;
-      }
-      if (!start) {
+      const double var = s.p_pred(0, 0) + r;
+      const bool gated = y * y > kGate * kGate * var;
+      // The likelihood's penalty stops growing at the gate: an outlier costs
+      // what one at the gate would (otherwise a tiny q would gate all).
+      ll = -0.5 * (std::log(2.0 * M_PI * var) + std::min(y * y / var, kGate * kGate));
+      gated_run_ = gated ? gated_run_ + 1 : 0;
+      if (gated_run_ >= kMaxGatedRun) start = true;  // the angle jumped: follow it
+      if (gated && !start && downweighted) *downweighted = true;
+      if (!gated) {
         const Eigen::Vector2d k = s.p_pred.col(0) / var;
         s.x = s.x_pred + k * y;
         s.p = s.p_pred - k * k.transpose() * var;
-        ll = -0.5 * (std::log(2.0 * M_PI * var) + y * y / var);
+        if (circular_ && std::abs(s.x(1)) * dt > kMaxCircularStep_deg) start = true;
       }
     }
   }

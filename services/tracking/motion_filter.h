@@ -3,8 +3,9 @@
 // constant-velocity track whose acceleration is white noise of power spectral
 // density q (deg²/s³): the motion prior. Each frame's angle is a measurement
 // whose variance is its per-frame σ², scaled up by the frame's χ²/dof when
-// that exceeds 1. An innovation beyond kGate σ is down-weighted (its variance
-// raised until it lies at kGate σ), not averaged in.
+// that exceeds 1. A measurement whose innovation lies beyond kGate σ is an
+// outlier: it is left out (weight 0, counted as down-weighted), not averaged
+// in; the track predicts through it.
 //  - causal: the Kalman filter (no latency added);
 //  - lag:L: the fixed-lag smoother, each row from the frames up to L s later;
 //  - full: the Rauch–Tung–Striebel smoother over the whole recording.
@@ -30,6 +31,10 @@ enum class Smoothing { kNone, kCausal, kLag, kFull };
 constexpr double kHumanMotionNoise = 4.0e5;
 // Innovations beyond this many σ are down-weighted.
 constexpr double kGate = 3.0;
+// The rate's prior at a start (deg/s): a limb's brisk turn. Wider, two
+// frames across a jump give a rate the next frames then alias onto (φ
+// modulo 360°).
+constexpr double kStartRate_deg_s = 300.0;
 // A gap in a track longer than this (s) starts it afresh.
 constexpr double kMaxGap_s = 1.0;
 // So does a run of this many innovations in a row beyond the gate: the

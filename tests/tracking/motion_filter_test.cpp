@@ -123,7 +123,7 @@ TEST(MotionFilter, TheSmootherIsTheBatchSolution) {
   // Information matrix and vector over the 2n states (angle, rate).
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(2 * n);
-  h(1, 1) += 1.0 / (1000.0 * 1000.0);  // the rate's prior at a start
+  h(1, 1) += 1.0 / (kStartRate_deg_s * kStartRate_deg_s);  // the rate's prior at a start
   for (int k = 0; k < n; ++k) {
     h(2 * k, 2 * k) += 1.0 / (kSigma * kSigma);
     b(2 * k) += tr.z[k] / (kSigma * kSigma);
@@ -284,8 +284,9 @@ TEST(MotionFilter, TheMaximumLikelihoodMotionNoiseIsTheTrackOne) {
     for (size_t k = 0; k < tr.t.size(); ++k) ms.push_back({tr.t[k], {tr.z[k], 0.0}, kSigma, 0.0, 1.0, kQualityOk});
     const double est = estimate_motion_noise(ms, 1);
     std::printf("q %.3g: estimated %.3g\n", q, est);
-    EXPECT_GT(est, q / 1.5);
-    EXPECT_LT(est, q * 1.5);
+    // The likelihood's penalty is capped at the gate, which leans it a little.
+    EXPECT_GT(est, q / 1.6);
+    EXPECT_LT(est, q * 1.6);
   }
 }
 
