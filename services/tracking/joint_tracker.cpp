@@ -30,6 +30,13 @@ bool saturated(const std::vector<WeightedReading>& a) {
 
 MagnetView view(const MagnetEstimate& e) { return {e.position_mm, e.moment_dir}; }
 
+// The reading axes that carry information (a clipped axis has weight 0).
+int active_axes(const std::vector<WeightedReading>& a) {
+  int n = 0;
+  for (const auto& r : a) n += static_cast<int>((r.inv_sigma.array() > 0).count());
+  return n;
+}
+
 }  // namespace
 
 JointTracker::JointTracker(const Rig& rig, const Joint& joint, Method method, LocalizerOptions options)
@@ -40,6 +47,12 @@ JointTracker::JointTracker(const Rig& rig, const Joint& joint, Method method, Lo
       options_(options),
       loc1_(u2_.magnet, options),
       loc2_(u1_.magnet, options) {}
+
+const Magnet& JointTracker::partner_of(bool on_proximal) const { return on_proximal ? u2_.magnet : u1_.magnet; }
+
+double JointTracker::octupole_of(const Magnet& m) const {
+  return options_.field == FieldModel::kOctupole ? m.octupole_mm2() : 0.0;
+}
 
 void JointTracker::set_background_reference(const Eigen::Vector3d& proximal_uT, const Eigen::Vector3d& distal_uT) {
   reference_ = std::make_pair(proximal_uT, distal_uT);
@@ -120,9 +133,9 @@ std::optional<JointTracker::PoseSolve> JointTracker::solve_pose(const std::vecto
   int active = 0;
   for (const auto* side : {&p, &d}) {
     const bool prox = side == &p;
-    for (const auto& r : *side) active += (r.inv_sigma.array() > 0).count();
-    const Magnet& partner = prox ? u2_.magnet : u1_.magnet;
-    const double octupole = options_.field == FieldModel::kOctupole ? partner.octupole_mm2() : 0.0;
+    active += active_axes(*side);
+    const Magnet& partner = partner_of(prox);
+    const double octupole = octupole_of(partner);
     problem.AddResidualBlock(new UnitResidual(*side, partner, octupole, prox, from.R), nullptr, w, t,
                              prox ? g1 : g2);
   }
@@ -222,8 +235,8 @@ std::optional<JointEstimate> JointTracker::constrained_update(const std::vector<
 
 Eigen::Vector3d JointTracker::refit_background(const std::vector<WeightedReading>& readings, bool on_proximal,
                                                const Pose& pose) const {
-  const Magnet& partner = on_proximal ? u2_.magnet : u1_.magnet;
-  const double octupole = options_.field == FieldModel::kOctupole ? partner.octupole_mm2() : 0.0;
+  const Magnet& partner = partner_of(on_proximal);
+  const double octupole = octupole_of(partner);
   Eigen::Vector3d num = Eigen::Vector3d::Zero(), den = Eigen::Vector3d::Zero();
   for (const auto& r : readings) {
     const Eigen::Vector3d w2 = r.inv_sigma.cwiseProduct(r.inv_sigma);
@@ -260,9 +273,9 @@ std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(co
   int active = 0;
   for (const auto* side : {&p, &d}) {
     const bool prox = side == &p;
-    for (const auto& r : *side) active += (r.inv_sigma.array() > 0).count();
-    const Magnet& partner = prox ? u2_.magnet : u1_.magnet;
-    const double octupole = options_.field == FieldModel::kOctupole ? partner.octupole_mm2() : 0.0;
+    active += active_axes(*side);
+    const Magnet& partner = partner_of(prox);
+    const double octupole = octupole_of(partner);
     BackgroundModel bg;
     bg.shared = shared;
     if (shared) bg.reference_uT = prox ? reference_->first : reference_->second;

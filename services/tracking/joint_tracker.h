@@ -88,6 +88,9 @@ class JointTracker {
   std::optional<PoseSolve> solve_with_restart(const std::vector<WeightedReading>& proximal,
                                               const std::vector<WeightedReading>& distal, const Pose& start,
                                               JointEstimate& e);
+  // The magnet a unit's sensors see, and its octupole under the field model.
+  const Magnet& partner_of(bool on_proximal) const;
+  double octupole_of(const Magnet& m) const;
   // The uniform-field test against the bias references: flags kQualityInterference.
   void test_uniform_field(JointEstimate& e);
 
