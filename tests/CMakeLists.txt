@@ -49,7 +49,7 @@ magdot_test(acquisition_test SOURCES acquisition/simulator_test.cpp LIBS magdot_
 magdot_test(tracking_test
   SOURCES tracking/paper_angles_test.cpp tracking/magnet_residual_test.cpp tracking/unit_residual_test.cpp
           tracking/joint_model_test.cpp tracking/crlb_test.cpp
-          tracking/motion_filter_test.cpp tracking/constrained_residual_test.cpp
+          tracking/motion_filter_test.cpp tracking/constrained_residual_test.cpp tracking/magnet_calibration_test.cpp
   LIBS magdot_tracking magdot_acquisition)
 magdot_test(accuracy_test SOURCES integration/accuracy_test.cpp
   LIBS magdot_pipeline magdot_acquisition LABELS accuracy)

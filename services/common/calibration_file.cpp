@@ -1,5 +1,6 @@
 #include "common/calibration_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <cstdio>
@@ -13,6 +14,12 @@
 
 namespace magdot::calibration {
 namespace {
+
+// No magnet of a unit is this strong (A·m²).
+constexpr double kMaxMoment_Am2 = 100.0;
+// A fitted magnet this far off the rig's is not the rig's magnet.
+constexpr double kMaxMagnetMomentOff = 0.3;  // relative
+constexpr double kMaxMagnetTilt_deg = 20.0;
 
 // Physical ranges of what a calibration holds: a field within the
 // MLX90393's ±50 mT, a thermal coefficient within ±5 %/°C (the sensor's is
@@ -77,6 +84,16 @@ void Calibration::check_against(const Rig& rig) const {
   }
   for (const auto& [id, j] : joints)
     if (!rig.find_joint(id)) fail(source, 0, "joints." + id, "joint not in the rig " + rig.source);
+  for (const auto& [id, u] : units) {
+    if (!u.magnet_moment_Am2) continue;
+    const Magnet& nominal = rig.find_unit(id)->magnet;
+    const double ratio = u.magnet_moment_Am2->norm() / nominal.moment_Am2;
+    const double off_deg = rad2deg(std::acos(std::clamp(u.magnet_moment_Am2->normalized().dot(nominal.moment_dir), -1.0, 1.0)));
+    if (!(ratio > 1.0 - kMaxMagnetMomentOff && ratio < 1.0 + kMaxMagnetMomentOff) || !(off_deg < kMaxMagnetTilt_deg))
+      fail(source, 0, "units." + id + ".magnet",
+           "the fitted magnet is " + format_double(100 * (ratio - 1)) + " % and " + format_double(off_deg) +
+               "° off the rig's: not the rig's magnet");
+  }
   for (const auto& [id, m] : joint_models) {
     const Joint* j = rig.find_joint(id);
     if (!j) fail(source, 0, "joints." + id, "joint not in the rig " + rig.source);
@@ -95,6 +112,17 @@ std::optional<Eigen::Vector3d> Calibration::background_reference(const std::stri
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (size_t s = 0; s < u.bias_uT->size(); ++s) sum += (*u.soft_iron)[s] * ((*u.bias_uT)[s] - u.hard_iron_uT[s]);
   return sum / static_cast<double>(u.bias_uT->size());
+}
+
+Rig Calibration::with_magnets(const Rig& rig) const {
+  Rig out = rig;
+  for (auto& u : out.units) {
+    const auto it = units.find(u.id);
+    if (it == units.end() || !it->second.magnet_moment_Am2) continue;
+    u.magnet.moment_Am2 = it->second.magnet_moment_Am2->norm();
+    u.magnet.moment_dir = it->second.magnet_moment_Am2->normalized();
+  }
+  return out;
 }
 
 Calibration load_calibration(const std::string& path) {
@@ -206,6 +234,12 @@ Calibration parse_calibration_document(const YAML::Node& root, const std::string
       }
       u.soft_iron = mats;
     }
+    if (const YAML::Node mg = kv.second["magnet"]) {
+      const std::string mk = k + ".magnet.moment_Am2";
+      const Eigen::Vector3d m = y.vec3(y.child(mg, "moment_Am2", mk), mk);
+      if (!(m.norm() > 0 && m.norm() < kMaxMoment_Am2)) y.fail(mg["moment_Am2"], mk, "not a magnet's moment");
+      u.magnet_moment_Am2 = m;
+    }
     const auto sizes = u.sensor_counts();
     for (size_t n : sizes)
       if (n != sizes.front()) y.fail(kv.second, k, "calibration steps cover different sensor counts");
@@ -229,6 +263,9 @@ std::string calibration_yaml(const Calibration& cal) {
       put(out, "    bias:\n      temp_C: %.3f\n", u.bias_temp_C);
       write_vectors(out, "field_uT", *u.bias_uT);
     }
+    if (u.magnet_moment_Am2)
+      put(out, "    magnet: {moment_Am2: [%.9g, %.9g, %.9g]}\n", u.magnet_moment_Am2->x(), u.magnet_moment_Am2->y(),
+          u.magnet_moment_Am2->z());
     if (u.soft_iron) {
       put(out, "    iron:\n      fit_rms_pct: %.4f\n", u.iron_fit_rms_pct);
       write_vectors(out, "hard_iron_uT", u.hard_iron_uT);
@@ -302,7 +339,13 @@ std::string describe(const Calibration& cal) {
       std::snprintf(buf, sizeof buf, " iron (fit residual %.3f %%);", u.iron_fit_rms_pct);
       s += buf;
     }
-    if (!u.k_per_C && !u.bias_uT && !u.soft_iron) s += " nothing calibrated";
+    if (u.magnet_moment_Am2) {
+      std::snprintf(buf, sizeof buf, " magnet (%.4f A·m² along [%.3f %.3f %.3f]);", u.magnet_moment_Am2->norm(),
+                    u.magnet_moment_Am2->normalized().x(), u.magnet_moment_Am2->normalized().y(),
+                    u.magnet_moment_Am2->normalized().z());
+      s += buf;
+    }
+    if (!u.k_per_C && !u.bias_uT && !u.soft_iron && !u.magnet_moment_Am2) s += " nothing calibrated";
     s += "\n";
   }
   for (const auto& [id, c] : cal.joints) {

@@ -33,6 +33,9 @@ struct UnitCalibration {
   std::optional<std::vector<Eigen::Matrix3d>> soft_iron;
   std::vector<Eigen::Vector3d> hard_iron_uT;
   double iron_fit_rms_pct = 0.0;  // radial residual of the fit, % of the radius
+  // The unit's magnet as fitted (`calibrate joint`): its moment vector in the
+  // unit's frame (A·m²), in place of the rig's moment and direction.
+  std::optional<Eigen::Vector3d> magnet_moment_Am2;
 
   // How many sensors each calibrated step covers.
   std::vector<size_t> sensor_counts() const;
@@ -61,6 +64,8 @@ struct Calibration {
   // when both bias and iron are calibrated: the reference the tracker's
   // interference test compares the live backgrounds with.
   std::optional<Eigen::Vector3d> background_reference(const std::string& unit) const;
+  // The rig with each fitted magnet in place of the rig's.
+  Rig with_magnets(const Rig& rig) const;
 };
 
 Calibration load_calibration(const std::string& path);

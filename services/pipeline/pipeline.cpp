@@ -13,7 +13,7 @@ namespace magdot::pipeline {
 TrackingStage::TrackingStage(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
                              tracking::LocalizerOptions options, EstimateSink sink,
                              tracking::SmoothingOptions smoothing)
-    : rig_(rig), sink_(std::move(sink)) {
+    : rig_(cal ? cal->with_magnets(rig) : rig), sink_(std::move(sink)) {
   if (cal) skin_ = cal->joints;
   for (const auto& j : rig_.joints) {
     joints_.push_back({&j, std::make_unique<tracking::JointTracker>(rig_, j, method, options), nullptr, {}, {}, 1.0, -1});
@@ -43,6 +43,7 @@ void TrackingStage::solve(JointTrack& js, const Prepared& p, const Prepared* bef
     ++counts_.unsolved;
     return;
   }
+  if (pair_sink_) pair_sink_(*js.joint, p.t_s, p.readings, best->readings, *e);
   const auto skin = skin_.find(js.joint->id);
   if (skin != skin_.end()) {
     e->angles.theta_deg = skin->second.theta_deg(e->angles.theta_deg);
@@ -90,13 +91,15 @@ void TrackingStage::finish() {
 
 Pipeline::Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
                    tracking::LocalizerOptions options, tracking::SmoothingOptions smoothing)
-    : rig_(rig), cal_(cal), corrector_(rig, cal), method_(method), options_(options), smoothing_(smoothing) {
+    : rig_(cal ? cal->with_magnets(rig) : rig), cal_(cal), corrector_(rig, cal), method_(method), options_(options),
+      smoothing_(smoothing) {
   if (cal) cal->check_against(rig);
 }
 
 PipelineCounts Pipeline::track(FrameSource& source, const EstimateSink& sink,
                                const std::function<void(double)>& progress) {
   TrackingStage stage(rig_, cal_, method_, options_, sink);
+  if (pair_sink_) stage.on_pair(pair_sink_);
   UnitFrame f;
   while (source.next(f)) {
     corrector_.apply(f);
@@ -144,7 +147,7 @@ PipelineCounts Pipeline::replay(FrameSource& source, const std::string& angles_o
   PipelineCounts c = track(
       source,
       [&](const Joint& j, double t, const tracking::JointEstimate& e) {
-        held.push_back({&j,
+        held.push_back({rig_.find_joint(j.id),  // the stage's own rig is gone after track()
                         {t, e.angles, e.sigma.sigma_theta_deg, e.sigma.sigma_phi_deg, e.chi2_per_dof, e.quality},
                         e.field_mismatch_uT});
       },
@@ -259,24 +262,56 @@ calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibrat
   return c;
 }
 
-calibration::JointFit fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
-                                const std::string& joint, double t0, double t1) {
+JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
+                           const std::string& joint, double t0, double t1, bool magnets) {
   const Joint* j = rig.find_joint(joint);
   if (!j) fail(rig.source, 0, "--joint", "unknown joint '" + joint + "'");
   if (!(t1 > t0)) fail("", 0, "--to", "the window must end after it starts");
-  calibration::Calibration without = cal;
-  without.joint_models.erase(joint);  // fit on the free solve's poses
-  Pipeline p(rig, &without, tracking::Method::kJoint, {});
-  std::vector<calibration::PoseSample> poses;
+  calibration::Calibration free = cal;
+  free.joint_models.erase(joint);  // fit on the free solve's poses
   constexpr uint32_t kDoubtful = tracking::kQualityResidual | tracking::kQualitySaturated | tracking::kQualityInterference;
+  auto in_window = [&](const Joint& jj, double t, const tracking::JointEstimate& e) {
+    return jj.id == joint && t >= t0 && t <= t1 && !(e.quality & kDoubtful) && e.sigma.observable;
+  };
+  JointCalibration out;
+  if (magnets) {
+    for (const std::string& u : {j->proximal, j->distal}) free.units[u].magnet_moment_Am2.reset();
+    std::vector<tracking::PairedFrame> pairs;
+    Pipeline p(rig, &free, tracking::Method::kJoint, {});
+    p.on_pair([&](const Joint& jj, double t, const std::vector<tracking::WeightedReading>& a,
+                  const std::vector<tracking::WeightedReading>& b, const tracking::JointEstimate& e) {
+      if (!in_window(jj, t, e)) return;
+      pairs.push_back({a, b, e.s2_in_s1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), e.chi2_per_dof,
+                       tracking::active_axes(a) + tracking::active_axes(b) - 12});
+    });
+    p.track(recording, [](const Joint&, double, const tracking::JointEstimate&) {}, {});
+    if (static_cast<long>(pairs.size()) < calibration::kMinJointFrames)
+      fail(recording, 0, "--joint", "joint '" + joint + "': " + std::to_string(pairs.size()) +
+                                        " solved frames in the window, at least " +
+                                        std::to_string(calibration::kMinJointFrames) + " needed");
+    out.magnets = tracking::fit_magnets(*rig.find_unit(j->proximal), *rig.find_unit(j->distal), pairs,
+                                        tracking::LocalizerOptions{}.field);
+    free.units[j->proximal].magnet_moment_Am2 = out.magnets->proximal.moment();
+    free.units[j->distal].magnet_moment_Am2 = out.magnets->distal.moment();
+    free.check_against(rig);  // a fitted magnet far off the rig's is refused, naming the unit
+  }
+  Pipeline p(rig, &free, tracking::Method::kJoint, {});
+  std::vector<calibration::PoseSample> poses;
   p.track(
       recording,
       [&](const Joint& jj, double t, const tracking::JointEstimate& e) {
-        if (jj.id != joint || t < t0 || t > t1 || (e.quality & kDoubtful) || !e.sigma.observable) return;
-        poses.push_back({t, e.s2_in_s1, e.sigma.covariance.topLeftCorner<6, 6>()});
+        if (in_window(jj, t, e)) poses.push_back({t, e.s2_in_s1, e.sigma.covariance.topLeftCorner<6, 6>()});
       },
       {});
-  return calibration::fit_joint_kinematics(*j, default_geometry(rig).at(joint), poses, recording);
+  out.kinematics = calibration::fit_joint_kinematics(*j, default_geometry(rig).at(joint), poses, recording);
+  return out;
+}
+
+void apply(const Joint& joint, const JointCalibration& jc, calibration::Calibration& cal) {
+  cal.joint_models[joint.id] = jc.kinematics.model;
+  if (!jc.magnets) return;
+  cal.units[joint.proximal].magnet_moment_Am2 = jc.magnets->proximal.moment();
+  cal.units[joint.distal].magnet_moment_Am2 = jc.magnets->distal.moment();
 }
 
 std::string format_counts(const PipelineCounts& c) {

@@ -15,6 +15,7 @@
 #include "common/recording.h"
 #include "common/rig.h"
 #include "tracking/joint_tracker.h"
+#include "tracking/magnet_calibration.h"
 #include "tracking/motion_filter.h"
 
 namespace magdot::pipeline {
@@ -31,6 +32,10 @@ struct PipelineCounts {
 };
 
 using EstimateSink = std::function<void(const Joint&, double t_s, const tracking::JointEstimate&)>;
+// Each solved pair's readings with its estimate (joint calibration collects them).
+using PairSink = std::function<void(const Joint&, double t_s, const std::vector<tracking::WeightedReading>& proximal,
+                                    const std::vector<tracking::WeightedReading>& distal,
+                                    const tracking::JointEstimate&)>;
 
 // The tracking stage over calibrated unit frames in time order, as the
 // offline pipeline reads them and the tracking service receives them: each
@@ -45,6 +50,7 @@ class TrackingStage {
   TrackingStage(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
                 tracking::LocalizerOptions options, EstimateSink sink, tracking::SmoothingOptions smoothing = {});
   void feed(const UnitFrame& calibrated);
+  void on_pair(PairSink s) { pair_sink_ = std::move(s); }
   // Solves the frames still waiting for a later partner frame.
   void finish();
   const PipelineCounts& counts() const { return counts_; }
@@ -64,9 +70,10 @@ class TrackingStage {
   };
   void solve(JointTrack& js, const Prepared& p, const Prepared* before, const Prepared* after);
 
-  const Rig& rig_;
+  const Rig rig_;  // with the calibration's magnets
   std::map<std::string, calibration::SkinCorrection> skin_;
   EstimateSink sink_;
+  PairSink pair_sink_;
   std::vector<JointTrack> joints_;
   PipelineCounts counts_;
 };
@@ -93,9 +100,12 @@ class Pipeline {
                         const std::function<void(double)>& progress);
   // Per joint, the motion noise (deg²/s³) the last replay's filter used.
   const std::map<std::string, double>& motion_noise() const { return motion_noise_; }
+  // Every later track() also gives each solved pair to `s`.
+  void on_pair(PairSink s) { pair_sink_ = std::move(s); }
 
  private:
-  const Rig& rig_;
+  const Rig rig_;  // with the calibration's magnets
+  PairSink pair_sink_;
   const calibration::Calibration* cal_;
   calibration::FrameCorrector corrector_;
   tracking::Method method_;
@@ -124,10 +134,19 @@ calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibrat
 
 // Joint calibration: tracks `joint` through [t0, t1] of a recording of its
 // free motion with the free per-frame solve (any model of the joint in
-// `cal` left out), and fits its kinematics to the unflagged frames' poses
+// `cal` left out). With `magnets`, both units' magnets are fitted first to
+// the unflagged pairs (tracking/magnet_calibration.h) and the joint tracked
+// again with them. Its kinematics are fitted to the unflagged frames' poses
 // (calibration/joint_fit.h). Throws Error naming the option when the motion
-// does not excite the model.
-calibration::JointFit fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
-                                const std::string& joint, double t0, double t1);
+// does not excite the model, or the unit when a fitted magnet is not the
+// rig's.
+struct JointCalibration {
+  calibration::JointFit kinematics;
+  std::optional<tracking::MagnetFit> magnets;
+};
+JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
+                           const std::string& joint, double t0, double t1, bool magnets = false);
+// The calibration with a joint calibration's results in it.
+void apply(const Joint& joint, const JointCalibration& jc, calibration::Calibration& cal);
 
 }  // namespace magdot::pipeline

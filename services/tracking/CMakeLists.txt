@@ -5,6 +5,7 @@ add_library(magdot_tracking STATIC
   joint_model.cpp
   joint_tracker.cpp
   localizer.cpp
+  magnet_calibration.cpp
   motion_filter.cpp
   paper_angles.cpp)
 target_link_libraries(magdot_tracking PUBLIC magdot_common Ceres::ceres)

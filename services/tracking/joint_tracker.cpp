@@ -30,12 +30,6 @@ bool saturated(const std::vector<WeightedReading>& a) {
 
 MagnetView view(const MagnetEstimate& e) { return {e.position_mm, e.moment_dir}; }
 
-// The reading axes that carry information (a clipped axis has weight 0).
-int active_axes(const std::vector<WeightedReading>& a) {
-  int n = 0;
-  for (const auto& r : a) n += static_cast<int>((r.inv_sigma.array() > 0).count());
-  return n;
-}
 
 }  // namespace
 

@@ -23,12 +23,6 @@ constexpr size_t kGlobalCandidates = 4;
 // A partner magnet further than this from the unit is no solution.
 constexpr double kPlausibleRange_mm = 300.0;
 
-int active_axes(const std::vector<WeightedReading>& readings) {
-  int n = 0;
-  for (const auto& r : readings) n += (r.inv_sigma.array() > 0).count();
-  return n;
-}
-
 }  // namespace
 
 std::vector<WeightedReading> weigh_readings(const Unit& unit, const UnitFrame& calibrated) {

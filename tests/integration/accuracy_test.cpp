@@ -17,12 +17,14 @@
 #include "support/test_support.h"
 #include "tracking/crlb.h"
 #include "tracking/evaluation.h"
+#include "tracking/motion_filter.h"
 
 namespace magdot {
 namespace {
 
 struct Result {
   std::string dir;  // session, truth and angles.csv
+  calibration::Calibration cal;
   pipeline::PipelineCounts counts;
   tracking::JointEvaluation eval;
   double crlb_theta = 0, crlb_phi = 0;  // RMS bound
@@ -43,6 +45,7 @@ Result run(const std::string& rig_file, const YAML::Node& scenario_doc, const st
   pipeline::Pipeline p(rig, &cal, method, {});
   Result r;
   r.dir = dir;
+  r.cal = cal;
   r.counts = p.replay(dir + "/session.csv", dir + "/angles.csv", {});
   if (expect_all_solved) {
     EXPECT_EQ(r.counts.unsolved, 0);
@@ -80,11 +83,11 @@ struct Window {
   long interference = 0;
   long silent_wrong = 0;  // rows off by more than kWrongDeg with no flag
 };
-Window window(const Result& r, double t0, double t1) {
+Window window(const Result& r, double t0, double t1, const std::string& angles = "angles.csv") {
   const auto truth = read_angles(r.dir + "/truth.csv");
   std::map<long long, double> true_theta;
   for (const auto& t : truth) true_theta[std::llround(t.t_s * 1e6)] = t.theta_deg;
-  CsvReader in(r.dir + "/angles.csv");
+  CsvReader in(r.dir + "/" + angles);
   const size_t ct = in.require("t_s"), cth = in.require("theta_deg"), cq = in.require("quality");
   Window w;
   while (in.next()) {
@@ -305,6 +308,26 @@ calibration: {bias_temp_C: 31}
   // The RMSE of n samples has a relative spread of about 1/sqrt(2n): 3 %.
   EXPECT_NEAR(last.err.rmse() / first.err.rmse(), 1.0, 0.15);
   EXPECT_LT(std::abs(last.err.mean() - first.err.mean()), 0.5);
+
+  // The joint model, calibrated from the first 10 minutes, and both filters:
+  // neither the constrained solve nor the filter drifts.
+  const Rig rig = load_rig(test::source_path("config/rigs/elbow.yaml"));
+  calibration::Calibration cal = r.cal;
+  pipeline::apply(*rig.find_joint("elbow"), pipeline::fit_joint(rig, cal, r.dir + "/session.csv", "elbow", 0, 600), cal);
+  for (const char* smooth : {"causal", "full"}) {
+    tracking::SmoothingOptions o = tracking::parse_smoothing("--smooth", smooth);
+    o.motion_noise = 0.0;  // its maximum-likelihood value, as replay's default
+    pipeline::Pipeline p(rig, &cal, tracking::Method::kJoint, {}, o);
+    p.replay(r.dir + "/session.csv", r.dir + "/" + smooth + ".csv", {});
+    const Window f = window(r, 600, 900, std::string(smooth) + ".csv"), l = window(r, 14100, 14401, std::string(smooth) + ".csv");
+    std::printf("joint model, %s: 10-15 min rmse %.3f (%ld), last 5 min rmse %.3f (%ld), motion noise %.3g\n", smooth,
+                f.err.rmse(), f.err.n, l.err.rmse(), l.err.n, p.motion_noise().at("elbow"));
+    ASSERT_GT(f.err.n, 590);
+    ASSERT_GT(l.err.n, 590);
+    EXPECT_LT(f.err.rmse(), first.err.rmse());
+    EXPECT_NEAR(l.err.rmse() / f.err.rmse(), 1.0, 0.15) << smooth;
+    EXPECT_LT(std::abs(l.err.mean() - f.err.mean()), 0.5) << smooth;
+  }
 }
 
 }  // namespace

@@ -123,6 +123,52 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
     EXPECT_NE(st.find(std::string("\n") + service), std::string::npos) << service << "\n" << st;
 }
 
+// The tracking service's motion filter is replay's: live with `--smooth
+// causal`, the angles and their σ are those `magdot replay` gives with the
+// same filter and motion noise.
+TEST(Services, TheLiveMotionFilterGivesReplaysFilteredAngles) {
+  const CalibratedSession& e = elbow();
+  const std::string live = e.dir + "/live_causal.csv", offline = e.dir + "/offline_causal.csv";
+  const std::vector<std::string> filter = {"--smooth", "causal", "--motion-noise", "2000"};
+  std::vector<std::string> args = {"replay", "--rig", e.rig, "--cal", e.cal, "--input", e.session, "--out", offline};
+  args.insert(args.end(), filter.begin(), filter.end());
+  const RunResult rep = run_magdot(args);
+  ASSERT_EQ(rep.exit_code, 0) << rep.err;
+  EXPECT_NE(rep.out.find("elbow: causal filter, motion noise 2000 deg^2/s^3"), std::string::npos) << rep.out;
+
+  const std::string d = domain();
+  Process echo("magdot", {"echo", "magdot/joint_angles", "--domain", d, "--idle", "2", "--timeout", "120", "--out", live});
+  std::vector<std::string> targs = {"--rig", e.rig, "--domain", d, "--wait-subscribers", "1", "--reorder-window", "5"};
+  targs.insert(targs.end(), filter.begin(), filter.end());
+  Process tracking("magdot-tracking", targs);
+  Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--domain", d, "--wait-subscribers", "1"});
+  Process acquisition("magdot-acquisition",
+                      {"--rig", e.rig, "--input", e.session, "--speed", "0", "--domain", d, "--wait-subscribers", "1"});
+  ASSERT_EQ(acquisition.finish().exit_code, 0);
+  const RunResult ech = echo.finish();
+  ASSERT_EQ(ech.exit_code, 0) << ech.err;
+  const RunResult trk = tracking.finish(true);
+  ASSERT_EQ(calibration.finish(true).exit_code, 0);
+  ASSERT_EQ(trk.exit_code, 0) << trk.err;
+  EXPECT_EQ(count_in(trk.err, "tracking", "unaccounted"), 0) << trk.err;
+
+  const auto a = csv_rows(live), b = csv_rows(offline);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(b.size(), 500u);
+  double worst_angle = 0, worst_sigma = 0, raw_sigma = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i][1], b[i][1]);
+    ASSERT_DOUBLE_EQ(std::stod(a[i][0]), std::stod(b[i][0]));
+    worst_angle = std::max(worst_angle, std::abs(std::stod(a[i][2]) - std::stod(b[i][2])));
+    worst_sigma = std::max(worst_sigma, std::abs(std::stod(a[i][4]) - std::stod(b[i][4])));
+    raw_sigma = std::max(raw_sigma, std::stod(b[i][4]));
+  }
+  // The topics carry readings as float: the filtered angles agree to the CSV's 1e-4°.
+  EXPECT_LE(worst_angle, 2e-4);
+  EXPECT_LE(worst_sigma, 2e-4);
+  EXPECT_GT(raw_sigma, 0.0);
+}
+
 // The acquisition's live source: the simulator run by the service gives the
 // frames `magdot simulate` writes, to the topic's float precision.
 TEST(Services, LiveSimulationPublishesTheSimulatedSession) {

@@ -1,4 +1,5 @@
 // magdot calibrate thermal|bias|show: the calibration file of a rig.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -119,6 +120,7 @@ void add_calibrate_verb(CLI::App& app) {
   struct JointOpts {
     std::string rig, cal, input, joint, out;
     double from = 0.0, to = std::numeric_limits<double>::infinity();
+    bool fit_magnets = false;
   };
   auto jo = std::make_shared<JointOpts>();
   auto* jc = cal->add_subcommand(
@@ -130,16 +132,30 @@ void add_calibrate_verb(CLI::App& app) {
   jc->add_option("--joint", jo->joint, "Joint id")->required();
   jc->add_option("--from", jo->from, "Start of the motion in the recording (s; default its start)");
   jc->add_option("--to", jo->to, "End of the motion in the recording (s; default its end)");
+  jc->add_flag("--fit-magnets", jo->fit_magnets,
+               "Also fit both units' magnets (moment and direction) to the motion first (experimental: see "
+               "docs/calibration.md)");
   jc->add_option("--out", jo->out, "Calibration file to write")->required();
   jc->callback([jo] {
     const Rig rig = load_rig(jo->rig);
     calibration::Calibration c = calibration::load_calibration(jo->cal);
     c.check_against(rig);
-    const auto fit = pipeline::fit_joint(rig, c, jo->input, jo->joint, jo->from, jo->to);
-    c.joint_models[jo->joint] = fit.model;
+    const auto fit = pipeline::fit_joint(rig, c, jo->input, jo->joint, jo->from, jo->to, jo->fit_magnets);
+    const Joint& joint = *rig.find_joint(jo->joint);
+    pipeline::apply(joint, fit, c);
     c.source = jo->out;
     calibration::save_calibration(c, jo->out);
-    std::printf("%s: %s\n", jo->out.c_str(), calibration::describe(*rig.find_joint(jo->joint), fit).c_str());
+    if (fit.magnets) {
+      for (const Magnet* m : {&fit.magnets->proximal, &fit.magnets->distal}) {
+        const Unit& u = *rig.find_unit(m == &fit.magnets->proximal ? joint.proximal : joint.distal);
+        std::printf("%s: magnet of %s: %.5f A·m² (%+.2f %% of the rig's), %.2f° off its direction\n", jo->out.c_str(),
+                    u.id.c_str(), m->moment_Am2, 100.0 * (m->moment_Am2 / u.magnet.moment_Am2 - 1.0),
+                    rad2deg(std::acos(std::clamp(m->moment_dir.dot(u.magnet.moment_dir), -1.0, 1.0))));
+      }
+      std::printf("%s: magnets fitted to %ld frames: chi2/dof %.3f with the rig's, %.3f with the fitted\n",
+                  jo->out.c_str(), fit.magnets->frames, fit.magnets->chi2_per_dof_rig, fit.magnets->chi2_per_dof_fitted);
+    }
+    std::printf("%s: %s\n", jo->out.c_str(), calibration::describe(joint, fit.kinematics).c_str());
   });
 
   auto* show = cal->add_subcommand("show", "Print what a calibration file holds");

@@ -317,6 +317,19 @@ void simulate_to_directory(const Rig& rig, const Scenario& scenario, const std::
     sim.run_iron(iron);
     iron.close();
   }
+  {
+    // The magnets as simulated (within the scenario's tolerances of the rig's).
+    CsvWriter m(dir + "/magnets_truth.csv", {"unit", "moment_Am2", "mx", "my", "mz", "x_mm", "y_mm", "z_mm"});
+    const std::vector<Magnet> magnets = sim.magnets();
+    for (size_t i = 0; i < magnets.size(); ++i) {
+      const Magnet& g = magnets[i];
+      m.str(rig.units[i].id).num(g.moment_Am2, 9);
+      for (int k = 0; k < 3; ++k) m.num(g.moment_dir[k], 9);
+      for (int k = 0; k < 3; ++k) m.num(g.position_mm[k], 6);
+      m.end_row();
+    }
+    m.close();
+  }
   if (progress) progress(1.0);
 }
 

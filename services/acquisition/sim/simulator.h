@@ -81,6 +81,12 @@ class Simulator {
   void run_iron(SimulationSink& sink);
 
   long frames_per_unit() const;
+  // Each unit's magnet as simulated, in the rig's order.
+  std::vector<Magnet> magnets() const {
+    std::vector<Magnet> m;
+    for (const auto& u : units_) m.push_back(u.magnet);
+    return m;
+  }
   const std::vector<SensorErrorState>& errors(const std::string& unit) const { return errors_.at(unit); }
   const SensorModel& sensor_model() const { return model_; }
   // The field of a magnet of the rig of the given shape (the simulator's

@@ -1,0 +1,53 @@
+#include "tracking/magnet_calibration.h"
+
+#include <ceres/ceres.h>
+
+#include <array>
+
+#include "tracking/magnet_bundle_residual.h"
+
+namespace magdot::tracking {
+MagnetFit fit_magnets(const Unit& u1, const Unit& u2, const std::vector<PairedFrame>& all, FieldModel field) {
+  std::vector<const PairedFrame*> frames;
+  const size_t step = all.size() > kMaxMagnetFrames ? (all.size() + kMaxMagnetFrames - 1) / kMaxMagnetFrames : 1;
+  for (size_t i = 0; i < all.size(); i += step) frames.push_back(&all[i]);
+  const bool octupole = field == FieldModel::kOctupole;
+  // Per frame: ω, t, g1, g2; then both moments.
+  std::vector<std::array<double, 12>> x(frames.size());
+  Eigen::Vector3d m1 = u1.magnet.moment(), m2 = u2.magnet.moment();
+  ceres::Problem problem;
+  long active = 0;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const PairedFrame& f = *frames[i];
+    double* p = x[i].data();
+    p[0] = p[1] = p[2] = 0.0;
+    for (int k = 0; k < 3; ++k) p[3 + k] = f.start.t[k], p[6 + k] = f.g1[k], p[9 + k] = f.g2[k];
+    problem.AddResidualBlock(new MagnetBundleResidual(f.proximal, u2.magnet, octupole, true, f.start.R), nullptr, p,
+                             p + 3, p + 6, m2.data());
+    problem.AddResidualBlock(new MagnetBundleResidual(f.distal, u1.magnet, octupole, false, f.start.R), nullptr, p,
+                             p + 3, p + 9, m1.data());
+    active += active_axes(f.proximal) + active_axes(f.distal);
+  }
+  const double dof = static_cast<double>(active) - 12.0 * static_cast<double>(frames.size()) - 6.0;
+  MagnetFit out;
+  out.frames = static_cast<long>(frames.size());
+  double chi2_rig = 0.0, dof_rig = 0.0;
+  for (const PairedFrame* f : frames) chi2_rig += f->chi2_per_dof * f->dof, dof_rig += f->dof;
+  out.chi2_per_dof_rig = dof_rig > 0 ? chi2_rig / dof_rig : 0.0;
+  ceres::Solver::Options so;
+  // Each frame's parameters touch only its own residuals and the two
+  // moments: a sparse system.
+  so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = 50;
+  so.function_tolerance = 1e-10;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+  out.chi2_per_dof_fitted = dof > 0 ? 2.0 * summary.final_cost / dof : 0.0;
+  out.proximal = with_moment(u1.magnet, m1);
+  out.distal = with_moment(u2.magnet, m2);
+  return out;
+}
+
+}  // namespace magdot::tracking

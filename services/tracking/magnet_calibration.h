@@ -1,0 +1,42 @@
+#pragma once
+// Magnet calibration: each unit's magnet as it is, not as the rig says. Real
+// magnets differ from their data sheet by a few percent in moment and a
+// degree or two in direction; each unit then sees its partner's field off
+// the model, and the two views of one relative pose disagree. Over a motion
+// of the joint they can only agree with the true magnets: a bundle
+// adjustment of every frame's pose and backgrounds with both magnets'
+// moment vectors (each in its own unit's frame) recovers them.
+#include <Eigen/Core>
+#include <vector>
+
+#include "common/geometry.h"
+#include "common/rig.h"
+#include "tracking/localizer.h"
+#include "tracking/weighted_reading.h"
+
+namespace magdot::tracking {
+
+// One paired frame of the joint, and its free per-frame solve as the start.
+struct PairedFrame {
+  std::vector<WeightedReading> proximal, distal;
+  Pose start;
+  Eigen::Vector3d g1 = Eigen::Vector3d::Zero(), g2 = Eigen::Vector3d::Zero();
+  double chi2_per_dof = 0.0;  // of the free solve, with the rig's magnets
+  int dof = 0;
+};
+
+struct MagnetFit {
+  Magnet proximal, distal;           // the units' magnets, the rig's shape and position
+  double chi2_per_dof_rig = 0.0;     // the frames' χ²/dof with the rig's magnets (their free solves)
+  double chi2_per_dof_fitted = 0.0;  // and with the fitted ones
+  long frames = 0;
+};
+
+// Frames beyond this many are thinned evenly: the magnets are two vectors,
+// and a few hundred frames over the motion hold them many times over.
+constexpr size_t kMaxMagnetFrames = 300;
+
+MagnetFit fit_magnets(const Unit& proximal, const Unit& distal, const std::vector<PairedFrame>& frames,
+                      FieldModel field);
+
+}  // namespace magdot::tracking
