@@ -7,7 +7,8 @@ add_library(magdot_tracking STATIC
   localizer.cpp
   magnet_calibration.cpp
   motion_filter.cpp
-  paper_angles.cpp)
+  paper_angles.cpp
+  placement.cpp)
 target_link_libraries(magdot_tracking PUBLIC magdot_common Ceres::ceres)
 set_target_properties(magdot_tracking PROPERTIES EXPORT_NAME tracking)
 add_library(magdot::tracking ALIAS magdot_tracking)

@@ -105,5 +105,45 @@ TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {
   EXPECT_FALSE(std::ifstream(s.dir + "/refused.yaml").good());
 }
 
+// Placement design on the body's hips: the search finds the distal unit
+// turned to the hips' working direction (θ 75–105°, φ ±5° in the walk), and
+// with it a bound several times below the rig's placement.
+TEST(Place, TheHipsPlacementFromTheSearchCutsTheirBound) {
+  const auto r = test::run_magdot({"place", "--rig", test::source_path("config/rigs/body.yaml"), "--motion",
+                                   test::source_path("config/scenarios/body_walk.yaml"), "--joint", "hip_l", "--top",
+                                   "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::printf("%s", r.out.c_str());
+  std::istringstream in(r.out);
+  std::string line, label;
+  std::getline(in, line);
+  std::getline(in, line);
+  double given[9], best[9];
+  std::getline(in, line);
+  std::istringstream g(line);
+  g >> label;
+  for (double& v : given) g >> v;
+  ASSERT_EQ(label, "given");
+  std::getline(in, line);
+  std::istringstream b(line);
+  b >> label;
+  for (double& v : best) b >> v;
+  ASSERT_EQ(label, "#1");
+  // Columns: D, h, θ0, φ0, σθ, σφ, × given, gap.
+  EXPECT_GT(given[4], 5.0);  // the rig's hips: about 7.4°
+  EXPECT_DOUBLE_EQ(best[2], 90.0);
+  EXPECT_DOUBLE_EQ(best[3], 0.0);
+  EXPECT_LT(best[4], given[4] / 4);
+  EXPECT_LT(best[6], 0.25);
+  EXPECT_GE(best[7], 30.0);
+
+  const auto bad = test::run_magdot({"place", "--rig", test::source_path("config/rigs/body.yaml"), "--motion",
+                                     test::source_path("config/scenarios/body_walk.yaml"), "--joint", "hip_l",
+                                     "--d-mm", "60:30"});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--d-mm"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
 }  // namespace
 }  // namespace magdot

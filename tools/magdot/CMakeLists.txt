@@ -6,6 +6,7 @@ add_executable(magdot
   export_verb.cpp
   health_verb.cpp
   main.cpp
+  place_verb.cpp
   plot_verb.cpp
   progress.cpp
   record_verb.cpp

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   magdot::cli::add_recording_verb(app);
   magdot::cli::add_simulate_verb(app);
   magdot::cli::add_crlb_verb(app);
+  magdot::cli::add_place_verb(app);
   magdot::cli::add_calibrate_verb(app);
   magdot::cli::add_track_verbs(app);
   magdot::cli::add_echo_verb(app);

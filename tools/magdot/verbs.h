@@ -9,6 +9,7 @@ void add_rig_verb(CLI::App& app);
 void add_recording_verb(CLI::App& app);
 void add_simulate_verb(CLI::App& app);
 void add_crlb_verb(CLI::App& app);
+void add_place_verb(CLI::App& app);
 void add_calibrate_verb(CLI::App& app);
 void add_track_verbs(CLI::App& app);
 void add_echo_verb(CLI::App& app);
