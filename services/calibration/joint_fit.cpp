@@ -75,12 +75,17 @@ double worst_sigma(const Eigen::Matrix3d& c) {
 
 }  // namespace
 
+void check_joint_frames(const Joint& joint, size_t frames, const std::string& source) {
+  if (static_cast<long>(frames) < kMinJointFrames)
+    fail(source, 0, "--joint", "joint '" + joint.id + "': " + std::to_string(frames) +
+                                   " solved frames in the window, at least " + std::to_string(kMinJointFrames) +
+                                   " needed");
+}
+
 JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, const std::vector<PoseSample>& poses,
                               const std::string& source) {
   const std::string who = "joint '" + joint.id + "'";
-  if (static_cast<long>(poses.size()) < kMinJointFrames)
-    fail(source, 0, "--joint", who + ": " + std::to_string(poses.size()) + " solved frames in the window, at least " +
-                                   std::to_string(kMinJointFrames) + " needed");
+  check_joint_frames(joint, poses.size(), source);
   JointFit fit;
   JointKinematics& m = fit.model;
   m.dof = joint.dof;

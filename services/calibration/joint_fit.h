@@ -40,6 +40,10 @@ struct JointFit {
   double range_deg = 0.0, second_range_deg = 0.0;
 };
 
+// Throws Error naming `source` and the joint when fewer than
+// kMinJointFrames frames were solved in the window.
+void check_joint_frames(const Joint& joint, size_t frames, const std::string& source);
+
 // Throws Error naming `source` and the joint when the motion does not
 // excite the model, or there are too few frames.
 JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, const std::vector<PoseSample>& poses,

@@ -147,9 +147,8 @@ PipelineCounts Pipeline::replay(FrameSource& source, const std::string& angles_o
   PipelineCounts c = track(
       source,
       [&](const Joint& j, double t, const tracking::JointEstimate& e) {
-        held.push_back({rig_.find_joint(j.id),  // the stage's own rig is gone after track()
-                        {t, e.angles, e.sigma.sigma_theta_deg, e.sigma.sigma_phi_deg, e.chi2_per_dof, e.quality},
-                        e.field_mismatch_uT});
+        // j is the stage's own rig's, gone after track().
+        held.push_back({rig_.find_joint(j.id), tracking::measurement_of(t, e), e.field_mismatch_uT});
       },
       progress);
   for (const auto& j : rig_.joints) {
@@ -168,15 +167,7 @@ PipelineCounts Pipeline::replay(FrameSource& source, const std::string& angles_o
       h.m.sigma_theta_deg = e.sigma.sigma_theta_deg;
       h.m.sigma_phi_deg = e.sigma.sigma_phi_deg;
     });
-    for (const auto& m : ms) {
-      tracking::JointEstimate e;
-      e.angles = m.angles;
-      e.sigma.sigma_theta_deg = m.sigma_theta_deg;
-      e.sigma.sigma_phi_deg = m.sigma_phi_deg;
-      e.chi2_per_dof = m.chi2_per_dof;
-      e.quality = m.quality;
-      smoother.push(m.t_s, e);
-    }
+    for (const auto& m : ms) smoother.push(m.t_s, tracking::estimate_of(m));
     smoother.finish();
     c.downweighted += smoother.downweighted();
   }
@@ -285,10 +276,7 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
                        tracking::active_axes(a) + tracking::active_axes(b) - 12});
     });
     p.track(recording, [](const Joint&, double, const tracking::JointEstimate&) {}, {});
-    if (static_cast<long>(pairs.size()) < calibration::kMinJointFrames)
-      fail(recording, 0, "--joint", "joint '" + joint + "': " + std::to_string(pairs.size()) +
-                                        " solved frames in the window, at least " +
-                                        std::to_string(calibration::kMinJointFrames) + " needed");
+    calibration::check_joint_frames(*j, pairs.size(), recording);
     out.magnets = tracking::fit_magnets(*rig.find_unit(j->proximal), *rig.find_unit(j->distal), pairs,
                                         tracking::LocalizerOptions{}.field);
     free.units[j->proximal].magnet_moment_Am2 = out.magnets->proximal.moment();

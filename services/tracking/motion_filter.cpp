@@ -27,6 +27,19 @@ double measurement_variance(double chi2_per_dof, double sigma_deg) {
 
 bool restarted(uint32_t quality) { return (quality & kQualityRestarted) != 0; }
 
+// One measurement into a joint's tracks (φ for 2-DoF joints only); the sum
+// of their log-likelihoods, and whether either left it out.
+double update_tracks(AngleTrack& theta, AngleTrack& phi, int dof, const AngleMeasurement& m, bool* downweighted) {
+  bool dw_theta = false, dw_phi = false;
+  double ll = theta.update(m.t_s, m.angles.theta_deg, measurement_variance(m.chi2_per_dof, m.sigma_theta_deg),
+                           restarted(m.quality), &dw_theta);
+  if (dof == 2)
+    ll += phi.update(m.t_s, m.angles.phi_deg, measurement_variance(m.chi2_per_dof, m.sigma_phi_deg),
+                     restarted(m.quality), &dw_phi);
+  if (downweighted) *downweighted = dw_theta || dw_phi;
+  return ll;
+}
+
 }  // namespace
 
 SmoothingOptions parse_smoothing(const std::string& option, const std::string& value) {
@@ -148,25 +161,38 @@ JointSmoother::JointSmoother(int dof, const SmoothingOptions& options, Emit emit
     fail("", 0, "--motion-noise", "a live filter needs a motion noise > 0 (deg^2/s^3)");
 }
 
+AngleMeasurement measurement_of(double t_s, const JointEstimate& e) {
+  return {t_s, e.angles, e.sigma.sigma_theta_deg, e.sigma.sigma_phi_deg, e.chi2_per_dof, e.quality};
+}
+
+JointEstimate estimate_of(const AngleMeasurement& m) {
+  JointEstimate e;
+  e.angles = m.angles;
+  e.sigma.sigma_theta_deg = m.sigma_theta_deg;
+  e.sigma.sigma_phi_deg = m.sigma_phi_deg;
+  e.chi2_per_dof = m.chi2_per_dof;
+  e.quality = m.quality;
+  return e;
+}
+
+JointEstimate JointSmoother::with_posterior(JointEstimate e, std::pair<double, double> theta,
+                                            std::pair<double, double> phi) const {
+  e.angles.theta_deg = theta.first;
+  e.sigma.sigma_theta_deg = std::sqrt(theta.second);
+  if (dof_ == 2) {
+    e.angles.phi_deg = phi.first;
+    e.sigma.sigma_phi_deg = std::sqrt(phi.second);
+  }
+  return e;
+}
+
 void JointSmoother::push(double t_s, const JointEstimate& e) {
-  bool dw_theta = false, dw_phi = false;
-  theta_.update(t_s, e.angles.theta_deg, measurement_variance(e.chi2_per_dof, e.sigma.sigma_theta_deg),
-                restarted(e.quality), &dw_theta);
-  if (dof_ == 2)
-    phi_.update(t_s, e.angles.phi_deg, measurement_variance(e.chi2_per_dof, e.sigma.sigma_phi_deg),
-                restarted(e.quality), &dw_phi);
-  if (dw_theta || dw_phi) ++downweighted_;
+  bool downweighted = false;
+  update_tracks(theta_, phi_, dof_, measurement_of(t_s, e), &downweighted);
+  if (downweighted) ++downweighted_;
   waiting_.emplace_back(t_s, e);
   if (o_.mode == Smoothing::kCausal) {
-    JointEstimate out = e;
-    const auto [th, vth] = theta_.filtered();
-    out.angles.theta_deg = th;
-    out.sigma.sigma_theta_deg = std::sqrt(vth);
-    if (dof_ == 2) {
-      const auto [ph, vph] = phi_.filtered();
-      out.angles.phi_deg = ph;
-      out.sigma.sigma_phi_deg = std::sqrt(vph);
-    }
+    const JointEstimate out = with_posterior(e, theta_.filtered(), phi_.filtered());
     waiting_.clear();
     theta_.drop_front(theta_.held());
     phi_.drop_front(phi_.held());
@@ -184,17 +210,8 @@ void JointSmoother::finish() {
 
 void JointSmoother::emit_front(size_t count) {
   const auto th = theta_.smoothed(count);
-  const auto ph = dof_ == 2 ? phi_.smoothed(count) : std::vector<std::pair<double, double>>();
-  for (size_t i = 0; i < count; ++i) {
-    JointEstimate out = waiting_[i].second;
-    out.angles.theta_deg = th[i].first;
-    out.sigma.sigma_theta_deg = std::sqrt(th[i].second);
-    if (dof_ == 2) {
-      out.angles.phi_deg = ph[i].first;
-      out.sigma.sigma_phi_deg = std::sqrt(ph[i].second);
-    }
-    emit_(waiting_[i].first, out);
-  }
+  const auto ph = dof_ == 2 ? phi_.smoothed(count) : std::vector<std::pair<double, double>>(count);
+  for (size_t i = 0; i < count; ++i) emit_(waiting_[i].first, with_posterior(waiting_[i].second, th[i], ph[i]));
   waiting_.erase(waiting_.begin(), waiting_.begin() + static_cast<long>(count));
   theta_.drop_front(count);
   if (dof_ == 2) phi_.drop_front(count);
@@ -207,14 +224,9 @@ double estimate_motion_noise(const std::vector<AngleMeasurement>& rows, int dof)
     AngleTrack theta(std::pow(10.0, log_q), false), phi(std::pow(10.0, log_q), true);
     double ll = 0.0;
     for (const auto& m : rows) {
-      ll += theta.update(m.t_s, m.angles.theta_deg, measurement_variance(m.chi2_per_dof, m.sigma_theta_deg),
-                         restarted(m.quality));
-      theta.drop_front(1);
-      if (dof == 2) {
-        ll += phi.update(m.t_s, m.angles.phi_deg, measurement_variance(m.chi2_per_dof, m.sigma_phi_deg),
-                         restarted(m.quality));
-        phi.drop_front(1);
-      }
+      ll += update_tracks(theta, phi, dof, m, nullptr);
+      theta.drop_front(theta.held());
+      phi.drop_front(phi.held());
     }
     return ll;
   };

@@ -88,6 +88,14 @@ class AngleTrack {
   std::deque<Step> steps_;  // the steps held for smoothing
 };
 
+// What the filter reads of an estimate.
+struct AngleMeasurement {
+  double t_s = 0;
+  Angles angles;
+  double sigma_theta_deg = 0, sigma_phi_deg = 0, chi2_per_dof = 0;
+  uint32_t quality = kQualityOk;
+};
+
 // A joint's estimates through the filter of `options`: each estimate goes
 // to `emit` with its angles and σ replaced by the posterior's, at once
 // (causal), L s of frame time later (lag) or at finish (full). Rows keep
@@ -103,6 +111,9 @@ class JointSmoother {
 
  private:
   void emit_front(size_t count);
+  // `e` with the posterior of its angles: (angle, variance) of θ and φ.
+  JointEstimate with_posterior(JointEstimate e, std::pair<double, double> theta,
+                               std::pair<double, double> phi) const;
   int dof_;
   SmoothingOptions o_;
   Emit emit_;
@@ -111,13 +122,11 @@ class JointSmoother {
   long downweighted_ = 0;
 };
 
-// What the filter reads of an estimate.
-struct AngleMeasurement {
-  double t_s = 0;
-  Angles angles;
-  double sigma_theta_deg = 0, sigma_phi_deg = 0, chi2_per_dof = 0;
-  uint32_t quality = kQualityOk;
-};
+
+// An estimate as the filter reads it, and a bare estimate of a measurement
+// (what replay holds of each row is the measurement).
+AngleMeasurement measurement_of(double t_s, const JointEstimate& e);
+JointEstimate estimate_of(const AngleMeasurement& m);
 
 // The maximum-likelihood q (deg²/s³) of a joint's estimates in time order:
 // the innovations' likelihood over q from 1e-1 to 1e8, on a grid of eighth
