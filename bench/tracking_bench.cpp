@@ -1,10 +1,15 @@
-// Issue 4 speed: a warm-started localisation (target: at most 30 µs median)
-// and replay throughput (target: at least 20,000 unit frames per second).
+// Tracking speed (issue 4, then issue 16): a warm-started localisation, a
+// warm joint solve, replay throughput on one core, and replay's speed-up on
+// two (targets in scripts/bench.sh).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <utility>
 
 #include "acquisition/sim/simulator.h"
 #include "calibration/bias_fit.h"
@@ -59,15 +64,20 @@ void BM_WarmStartedLocalisation(benchmark::State& state) {
   loc.solve(frames[0]);  // the global start, outside the timing
   // The issue's figure is the median over frames: time each solve.
   std::vector<double> us;
+  us.reserve(1 << 20);
   size_t i = 1;
+  long steps = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(loc.solve(frames[i]));
+    const auto e = loc.solve(frames[i]);
     us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(e);
+    steps += e ? e->iterations : 0;
     i = i + 1 < frames.size() ? i + 1 : 1;
   }
   std::nth_element(us.begin(), us.begin() + us.size() / 2, us.end());
   state.counters["per_frame_median_us"] = us[us.size() / 2];
+  state.counters["steps_per_frame"] = static_cast<double>(steps) / static_cast<double>(us.size());
 }
 // Five repetitions: this machine's timing noise is large; their median is quoted.
 BENCHMARK(BM_WarmStartedLocalisation)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
@@ -109,6 +119,39 @@ void BM_ReplayKneeGait(benchmark::State& state) {
   std::filesystem::remove_all(dir);
 }
 BENCHMARK(BM_ReplayKneeGait)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The body walk's first minute at 100 Hz (120,020 unit frames, ten joints),
+// replayed on 1 and on 2 threads (`magdot replay --threads`): the speed-up
+// is the ratio of the two rates.
+void BM_ReplayBodyWalk(benchmark::State& state) {
+  static const Prepared p = [] {
+    std::ifstream in(kRoot + "/config/scenarios/body_walk.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    for (const auto& [from, to] : {std::pair<std::string, std::string>{"duration_s: 600", "duration_s: 60"},
+                                   {"cycles: 540", "cycles: 54"}})
+      for (size_t at = yaml.find(from); at != std::string::npos; at = yaml.find(from, at + to.size()))
+        yaml.replace(at, from.size(), to);
+    const auto dir = std::filesystem::temp_directory_path() / "magdot_bench_body_walk_60s";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "scenario.yaml") << yaml;
+    Prepared q{magdot::load_rig(kRoot + "/config/rigs/body.yaml"), dir.string(), {}};
+    magdot::sim::simulate_to_directory(q.rig, magdot::sim::load_scenario((dir / "scenario.yaml").string(), q.rig),
+                                       q.dir);
+    q.cal.source = "bench";
+    magdot::calibration::fit_bias(q.rig, q.dir + "/bias.csv", q.cal);
+    return q;
+  }();
+  long frames = 0;
+  for (auto _ : state) {
+    magdot::pipeline::Pipeline pipeline(p.rig, &p.cal, magdot::tracking::Method::kJoint, {});
+    pipeline.set_threads(static_cast<size_t>(state.range(0)));
+    frames += pipeline.replay(p.dir + "/session.csv", "/dev/null", {}).frames;
+  }
+  state.counters["unit_frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ReplayBodyWalk)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
 

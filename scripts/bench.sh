@@ -9,11 +9,17 @@ build=${1:-$root/build}
 grep -q "CMAKE_BUILD_TYPE:STRING=Release" "$build/CMakeCache.txt" ||
   { echo "bench.sh: $build is not a Release build" >&2; exit 1; }
 mkdir -p "$root/docs/benchmarks"
+# One core each (taskset), but for replay's speed-up on two cores, which
+# runs apart on all of them.
 for b in "$build"/bench/*_bench; do
   name=$(basename "$b")
   echo "==> $name"
-  taskset -c 0 "$b" --benchmark_out="$root/docs/benchmarks/$name.json" --benchmark_out_format=json
+  taskset -c 0 "$b" --benchmark_filter=-BM_ReplayBodyWalk \
+    --benchmark_out="$root/docs/benchmarks/$name.json" --benchmark_out_format=json
 done
+echo "==> tracking_bench, replay on 1 and 2 threads (all cores)"
+"$build/bench/tracking_bench" --benchmark_filter=BM_ReplayBodyWalk \
+  --benchmark_out="$root/docs/benchmarks/tracking_threads_bench.json" --benchmark_out_format=json
 
 # The targets of the issues; a missed one fails this script.
 value() {  # value FILE BENCHMARK FIELD
@@ -35,6 +41,12 @@ check "body, 10 min at 100 Hz (issue 3)" "$(value simulator_bench BM_SimulateBod
 check "crlb over the elbow sweep (issue 3)" "$(value simulator_bench BM_CrlbElbowSweep real_time)" "<=" 5000 ms
 check "warm-started localisation, median over frames (issue 4)" "$(value tracking_bench BM_WarmStartedLocalisation/0/repeats:5_median per_frame_median_us)" "<=" 30 us
 check "replay throughput (issue 4)" "$(value tracking_bench BM_ReplayKneeGait/iterations:3 unit_frames_per_s)" ">=" 20000 "unit frames/s"
+check "warm-started localisation, median over frames (issue 16)" "$(value tracking_bench BM_WarmStartedLocalisation/0/repeats:5_median per_frame_median_us)" "<=" 8 us
+check "warm joint solve, one frame pair (issue 16)" "$(value tracking_bench BM_JointSolveWarm real_time)" "<=" 6 us
+check "replay throughput on one core (issue 16)" "$(value tracking_bench BM_ReplayKneeGait/iterations:3 unit_frames_per_s)" ">=" 100000 "unit frames/s"
+one=$(value tracking_threads_bench BM_ReplayBodyWalk/1/iterations:3/real_time unit_frames_per_s)
+two=$(value tracking_threads_bench BM_ReplayBodyWalk/2/iterations:3/real_time unit_frames_per_s)
+check "replay --threads 2 over one thread, body walk (issue 16)" "$(awk -v a="$two" -v b="$one" 'BEGIN { print a / b }')" ">=" 1.7 x
 echo "==> recorded (no target)"
 for mode in 0:open 1:secured; do
   printf '  %-58s %12.4g %s\n' "DDS unit-frame stream between participants, ${mode#*:}" \

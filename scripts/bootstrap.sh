@@ -34,6 +34,7 @@ packages=(
   openssl                                     # magdot security: the CA, certificates, signed documents
   docker.io docker-compose                    # the image and the compose deployment, tested with a daemon of their own
   gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi  # the unit's firmware for the nRF52832
+  libstdc++-arm-none-eabi-newlib               # its C++ headers (<cstdint>, <cstddef>)
   liburdfdom-tools                            # check_urdf: the URDF of the ROS 2 bridge and magdot export
   libboost-dev nlohmann-json3-dev             # magdot view: HTTP and WebSocket (Boost.Beast), JSON
   gnuplot-nox                                 # magdot plot: the figures (PNG, SVG)

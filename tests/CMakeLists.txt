@@ -50,6 +50,7 @@ magdot_test(tracking_test
   SOURCES tracking/paper_angles_test.cpp tracking/magnet_residual_test.cpp tracking/unit_residual_test.cpp
           tracking/joint_model_test.cpp tracking/crlb_test.cpp
           tracking/motion_filter_test.cpp tracking/constrained_residual_test.cpp tracking/magnet_calibration_test.cpp
+          tracking/levenberg_marquardt_test.cpp
   LIBS magdot_tracking magdot_acquisition)
 magdot_test(accuracy_test SOURCES integration/accuracy_test.cpp
   LIBS magdot_pipeline magdot_acquisition LABELS accuracy)
@@ -77,6 +78,8 @@ set_tests_properties(KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers PRO
   LABELS "integration;known-hang" RESOURCE_LOCK dds TIMEOUT 900
   ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
+# Its own binary: it replaces the global operator new to count allocations.
+magdot_test(allocation_test SOURCES pipeline/allocation_test.cpp LIBS magdot_pipeline magdot_acquisition)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp body_model/cadence_test.cpp LIBS magdot_body_model)
 magdot_test(ros2_test SOURCES ros2/robot_model_test.cpp LIBS magdot_ros2)
 magdot_test(mcap_test SOURCES mcap/mcap_test.cpp LIBS magdot_dds magdot_ros2_msgs)

@@ -30,19 +30,31 @@ CsvReader::CsvReader(const std::string& path) : path_(path) {
 }
 
 bool CsvReader::read_line() {
-  // Byte by byte from the stream's buffer, so that no line holds more than
-  // limits::kMaxCsvLineBytes in memory.
-  std::streambuf* sb = in_.rdbuf();
+  // A chunk at a time from the file, each line found with memchr, so that
+  // no line holds more than limits::kMaxCsvLineBytes in memory.
   for (;;) {
     buf_.clear();
-    int c = sb->sbumpc();
-    if (c == std::char_traits<char>::eof()) return false;
-    while (c != std::char_traits<char>::eof() && c != '\n') {
-      if (static_cast<long>(buf_.size()) >= limits::kMaxCsvLineBytes)
+    bool got = false;  // a character or the newline
+    for (;;) {
+      if (pos_ == end_) {
+        pos_ = 0;
+        end_ = static_cast<size_t>(in_.rdbuf()->sgetn(chunk_.data(), static_cast<std::streamsize>(chunk_.size())));
+        if (end_ == 0) break;
+      }
+      const char* start = chunk_.data() + pos_;
+      const char* nl = static_cast<const char*>(std::memchr(start, '\n', end_ - pos_));
+      const size_t len = nl ? static_cast<size_t>(nl - start) : end_ - pos_;
+      if (static_cast<long>(buf_.size() + len) > limits::kMaxCsvLineBytes)
         fail(path_, line_ + 1, "", "line longer than " + std::to_string(limits::kMaxCsvLineBytes >> 20) + " MB");
-      buf_.push_back(static_cast<char>(c));
-      c = sb->sbumpc();
+      buf_.append(start, len);
+      pos_ += len;
+      got = true;
+      if (nl) {
+        ++pos_;
+        break;
+      }
     }
+    if (!got) return false;
     ++line_;
     bytes_ += static_cast<long>(buf_.size()) + 1;
     std::string_view v = trim(buf_);

@@ -45,6 +45,8 @@ class CsvReader {
   std::string path_;
   std::ifstream in_;
   std::string buf_;
+  std::vector<char> chunk_ = std::vector<char>(1 << 16);  // read ahead of the line
+  size_t pos_ = 0, end_ = 0;
   long line_ = 0;
   long bytes_ = 0;
   std::vector<std::string> header_;

@@ -4,7 +4,6 @@
 // that memory stays flat however long the file is.
 #include <Eigen/Core>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -67,12 +66,21 @@ class RawRecordingReader : public FrameSource {
  private:
   bool read_row();
   void flush_before(double t, bool all);
+  // A frame buffer from the pool: kept, never freed, so that in the steady
+  // state reading allocates nothing (next() swaps buffers with the caller's).
+  size_t take_buffer();
 
   CsvReader csv_;
   const Rig* rig_;
   size_t c_t_, c_unit_, c_sensor_, c_bx_, c_by_, c_bz_, c_temp_;
-  std::map<std::string, UnitFrame> pending_;
-  std::deque<UnitFrame> ready_;
+  std::vector<UnitFrame> pool_;
+  struct Open {
+    size_t frame;     // into pool_
+    long max_sensor;  // its unit's sensor count
+  };
+  std::vector<Open> open_;
+  std::vector<size_t> free_, ready_, done_;  // into pool_
+  size_t ready_head_ = 0;
   double last_t_ = -1e300;
   long rows_ = 0;
   bool eof_ = false;

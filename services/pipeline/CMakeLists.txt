@@ -2,4 +2,5 @@
 # magdot tool, the demo and the accuracy tests; the stages themselves stay
 # independent of each other.
 add_library(magdot_pipeline STATIC pipeline.cpp time_order.cpp)
-target_link_libraries(magdot_pipeline PUBLIC magdot_calibration magdot_tracking)
+find_package(Threads REQUIRED)
+target_link_libraries(magdot_pipeline PUBLIC magdot_calibration magdot_tracking Threads::Threads)

@@ -1,8 +1,13 @@
 #include "pipeline/pipeline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 #include "common/error.h"
 #include "common/results_csv.h"
@@ -15,32 +20,58 @@ TrackingStage::TrackingStage(const Rig& rig, const calibration::Calibration* cal
                              tracking::SmoothingOptions smoothing)
     : rig_(cal ? cal->with_magnets(rig) : rig), sink_(std::move(sink)) {
   if (cal) skin_ = cal->joints;
+  joints_.reserve(rig_.joints.size());  // the smoothers' sinks hold their track's address
   for (const auto& j : rig_.joints) {
-    joints_.push_back({&j, std::make_unique<tracking::JointTracker>(rig_, j, method, options), nullptr, {}, {}, 1.0, -1});
+    joints_.push_back({&j, std::make_unique<tracking::JointTracker>(rig_, j, method, options), nullptr, {}, {}});
+    JointTrack& js = joints_.back();
     if (smoothing.mode != tracking::Smoothing::kNone)
-      joints_.back().smoother = std::make_unique<tracking::JointSmoother>(
-          j.dof, smoothing, [this, joint = &j](double t, const tracking::JointEstimate& e) { sink_(*joint, t, e); });
+      js.smoother = std::make_unique<tracking::JointSmoother>(
+          j.dof, smoothing, [this, &js](double t, const tracking::JointEstimate& e) { emit(js, t, e); });
     if (!cal) continue;
     const auto p = cal->background_reference(j.proximal), d = cal->background_reference(j.distal);
-    if (p && d) joints_.back().tracker->set_background_reference(*p, *d);
+    if (p && d) js.tracker->set_background_reference(*p, *d);
     const auto model = cal->joint_models.find(j.id);
     if (options.joint_model && method == tracking::Method::kJoint && model != cal->joint_models.end())
-      joints_.back().tracker->set_kinematics(model->second);
+      js.tracker->set_kinematics(model->second);
   }
+}
+
+TrackingStage::~TrackingStage() = default;
+
+PipelineCounts TrackingStage::counts() const {
+  PipelineCounts c;
+  c.frames = frames_;
+  for (const auto& js : joints_) {
+    c.proximal += js.counts.proximal;
+    c.pairs += js.counts.pairs;
+    c.unpaired += js.counts.unpaired;
+    c.unsolved += js.counts.unsolved;
+    c.flagged += js.counts.flagged;
+    c.downweighted += js.counts.downweighted;
+  }
+  return c;
+}
+
+void TrackingStage::emit(JointTrack& js, double t_s, const tracking::JointEstimate& e) {
+  if (batching_)
+    js.emitted.push_back({js.frame, t_s, e});
+  else
+    sink_(*js.joint, t_s, e);
 }
 
 void TrackingStage::solve(JointTrack& js, const Prepared& p, const Prepared* before, const Prepared* after) {
   const Prepared* best = nullptr;
   for (const Prepared* d : {before, after})
     if (d && (!best || std::abs(d->t_s - p.t_s) < std::abs(best->t_s - p.t_s))) best = d;
+  PipelineCounts& c = js.counts;
   if (!best || std::abs(best->t_s - p.t_s) > 0.5 * js.period) {
-    ++counts_.unpaired;
+    ++c.unpaired;
     return;
   }
-  ++counts_.pairs;
+  ++c.pairs;
   auto e = js.tracker->update(p.readings, best->readings);
   if (!e) {
-    ++counts_.unsolved;
+    ++c.unsolved;
     return;
   }
   if (pair_sink_) pair_sink_(*js.joint, p.t_s, p.readings, best->readings, *e);
@@ -49,41 +80,89 @@ void TrackingStage::solve(JointTrack& js, const Prepared& p, const Prepared* bef
     e->angles.theta_deg = skin->second.theta_deg(e->angles.theta_deg);
     e->sigma.sigma_theta_deg *= std::abs(skin->second.scale);
   }
-  if (e->quality) ++counts_.flagged;
-  if (!js.smoother) return sink_(*js.joint, p.t_s, *e);
+  if (e->quality) ++c.flagged;
+  if (!js.smoother) return emit(js, p.t_s, *e);
   const long before_push = js.smoother->downweighted();
   js.smoother->push(p.t_s, *e);
-  counts_.downweighted += js.smoother->downweighted() - before_push;
+  c.downweighted += js.smoother->downweighted() - before_push;
+}
+
+void TrackingStage::feed(JointTrack& js, const UnitFrame& f, const std::vector<tracking::WeightedReading>& weighted) {
+  const bool prox = js.joint->proximal == f.unit;
+  if (!prox && js.joint->distal != f.unit) return;
+  // Copied into storage of the track's own, which keeps its size from frame
+  // to frame: swapped, never freed.
+  Prepared& in = js.incoming;
+  in.t_s = f.t_s;
+  in.held = true;
+  in.readings.assign(weighted.begin(), weighted.end());
+  const Prepared* before = js.last_distal.held ? &js.last_distal : nullptr;
+  if (prox) {
+    ++js.counts.proximal;
+    if (js.last_p_t >= 0 && f.t_s > js.last_p_t) js.period = std::min(js.period, f.t_s - js.last_p_t);
+    js.last_p_t = f.t_s;
+    if (js.pending.held) solve(js, js.pending, before, nullptr);
+    std::swap(js.pending, in);
+  } else {
+    if (js.pending.held) {
+      solve(js, js.pending, before, &in);
+      js.pending.held = false;
+    }
+    std::swap(js.last_distal, in);
+  }
 }
 
 void TrackingStage::feed(const UnitFrame& f) {
-  ++counts_.frames;
-  std::optional<Prepared> prepared;
+  ++frames_;
+  bool weighed = false;
   for (auto& js : joints_) {
-    const bool prox = js.joint->proximal == f.unit, dist = js.joint->distal == f.unit;
-    if (!prox && !dist) continue;
-    if (!prepared) prepared = Prepared{f.t_s, tracking::weigh_readings(*rig_.find_unit(f.unit), f)};
-    if (prox) {
-      ++counts_.proximal;
-      if (js.last_p_t >= 0 && f.t_s > js.last_p_t) js.period = std::min(js.period, f.t_s - js.last_p_t);
-      js.last_p_t = f.t_s;
-      if (js.pending) solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, nullptr);
-      js.pending = *prepared;
-    } else {
-      if (js.pending) {
-        solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, &*prepared);
-        js.pending.reset();
-      }
-      js.last_distal = *prepared;
-    }
+    if (js.joint->proximal != f.unit && js.joint->distal != f.unit) continue;
+    if (!weighed) tracking::weigh_readings(*rig_.find_unit(f.unit), f, weighted_), weighed = true;
+    feed(js, f, weighted_);
   }
+}
+
+void TrackingStage::feed(const std::vector<UnitFrame>& frames, const std::vector<std::vector<tracking::WeightedReading>>& weighted,
+                         size_t threads) {
+  if (threads <= 1 || joints_.size() <= 1 || pair_sink_) {
+    for (const auto& f : frames) feed(f);
+    return;
+  }
+  if (!pool_ || pool_->size() != threads) pool_ = std::make_unique<WorkerPool>(threads);
+  frames_ += static_cast<long>(frames.size());
+  batching_ = true;
+  for (auto& js : joints_) js.emitted.clear();
+  // Each joint taken whole through the batch by the next free worker; the
+  // estimates wait, each with the frame that gave it.
+  std::atomic<size_t> next_joint{0};
+  pool_->run([&](size_t) {
+    for (size_t k = next_joint++; k < joints_.size(); k = next_joint++) {
+      JointTrack& js = joints_[k];
+      for (size_t i = 0; i < frames.size(); ++i) {
+        js.frame = i;
+        feed(js, frames[i], weighted[i]);
+      }
+    }
+  });
+  batching_ = false;
+  // Out in feed()'s order: frame by frame, the joints in the rig's order.
+  std::vector<size_t>& next = merge_;
+  next.assign(joints_.size(), 0);
+  for (size_t i = 0; i < frames.size(); ++i)
+    for (size_t k = 0; k < joints_.size(); ++k) {
+      JointTrack& js = joints_[k];
+      while (next[k] < js.emitted.size() && js.emitted[next[k]].frame == i) {
+        const Emitted& m = js.emitted[next[k]++];
+        sink_(*js.joint, m.t_s, m.e);
+      }
+    }
 }
 
 void TrackingStage::finish() {
   for (auto& js : joints_) {
-    if (js.pending) {
-      solve(js, *js.pending, js.last_distal ? &*js.last_distal : nullptr, nullptr);
-      js.pending.reset();
+    if (js.pending.held) {
+      solve(js, js.pending, js.last_distal.held ? &js.last_distal : nullptr, nullptr);
+      js.pending.held = false;
     }
     if (js.smoother) js.smoother->finish();
   }
@@ -100,11 +179,98 @@ PipelineCounts Pipeline::track(FrameSource& source, const EstimateSink& sink,
                                const std::function<void(double)>& progress) {
   TrackingStage stage(rig_, cal_, method_, options_, sink);
   if (pair_sink_) stage.on_pair(pair_sink_);
-  UnitFrame f;
-  while (source.next(f)) {
-    corrector_.apply(f);
-    stage.feed(f);
-    if (progress && stage.counts().frames % 2048 == 0) progress(source.progress());
+  if (threads_ <= 1 || rig_.joints.size() <= 1) {
+    UnitFrame f;
+    while (source.next(f)) {
+      corrector_.apply(f);
+      stage.feed(f);
+      if (progress && stage.counts().frames % 2048 == 0) progress(source.progress());
+    }
+  } else {
+    // Batches of frames, each shared out among the threads joint by joint:
+    // long enough that a batch's fork and join cost little, short enough
+    // that its frames take well under a megabyte. A reader thread reads and
+    // calibrates and weighs the next batch while the joints of this one are
+    // tracked.
+    constexpr size_t kBatch = 2048;
+    struct Batch {
+      std::vector<UnitFrame> frames = std::vector<UnitFrame>(kBatch);
+      std::vector<std::vector<tracking::WeightedReading>> weighted =
+          std::vector<std::vector<tracking::WeightedReading>>(kBatch);
+      size_t size = 0;
+      double progress = 0;
+      bool full = false, last = false;
+    };
+    Batch batches[2];
+    std::mutex m;
+    std::condition_variable changed;
+    std::exception_ptr error;
+    bool stop = false;
+    std::thread reader([&] {
+      try {
+        for (size_t b = 0;; b ^= 1) {
+          Batch& batch = batches[b];
+          {
+            std::unique_lock<std::mutex> lock(m);
+            changed.wait(lock, [&] { return !batch.full || stop; });
+            if (stop) return;
+          }
+          size_t n = 0;
+          for (; n < kBatch && source.next(batch.frames[n]); ++n) {
+            corrector_.apply(batch.frames[n]);
+            if (const Unit* u = rig_.find_unit(batch.frames[n].unit))
+              tracking::weigh_readings(*u, batch.frames[n], batch.weighted[n]);
+          }
+          std::lock_guard<std::mutex> lock(m);
+          batch.size = n;
+          batch.progress = source.progress();
+          batch.last = n < kBatch;
+          batch.full = true;
+          changed.notify_all();
+          if (batch.last) return;
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(m);
+        error = std::current_exception();
+        changed.notify_all();
+      }
+    });
+    // Whatever happens here, the reader is stopped and joined.
+    struct Join {
+      std::thread& t;
+      std::mutex& m;
+      std::condition_variable& c;
+      bool& stop;
+      ~Join() {
+        {
+          std::lock_guard<std::mutex> lock(m);
+          stop = true;
+        }
+        c.notify_all();
+        t.join();
+      }
+    } join{reader, m, changed, stop};
+    for (size_t b = 0;; b ^= 1) {
+      Batch& batch = batches[b];
+      {
+        std::unique_lock<std::mutex> lock(m);
+        changed.wait(lock, [&] { return batch.full || error; });
+        if (!batch.full) std::rethrow_exception(error);
+      }
+      if (batch.size < kBatch) {
+        batch.frames.resize(batch.size);
+        batch.weighted.resize(batch.size);
+      }
+      stage.feed(batch.frames, batch.weighted, threads_);
+      if (progress) progress(batch.progress);
+      const bool last = batch.last;
+      {
+        std::lock_guard<std::mutex> lock(m);
+        batch.full = false;
+        changed.notify_all();
+      }
+      if (last) break;
+    }
   }
   stage.finish();
   return stage.counts();

@@ -14,6 +14,7 @@
 #include "common/csv.h"
 #include "common/recording.h"
 #include "common/rig.h"
+#include "common/worker_pool.h"
 #include "tracking/joint_tracker.h"
 #include "tracking/magnet_calibration.h"
 #include "tracking/motion_filter.h"
@@ -49,33 +50,56 @@ class TrackingStage {
  public:
   TrackingStage(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
                 tracking::LocalizerOptions options, EstimateSink sink, tracking::SmoothingOptions smoothing = {});
+  ~TrackingStage();
   void feed(const UnitFrame& calibrated);
+  // The same for frames in time order, weighed (tracking::weigh_readings),
+  // the joints shared out among `threads` workers; the sink sees the
+  // estimates in the order feed() gives them.
+  void feed(const std::vector<UnitFrame>& calibrated,
+            const std::vector<std::vector<tracking::WeightedReading>>& weighted, size_t threads);
   void on_pair(PairSink s) { pair_sink_ = std::move(s); }
   // Solves the frames still waiting for a later partner frame.
   void finish();
-  const PipelineCounts& counts() const { return counts_; }
+  PipelineCounts counts() const;
 
  private:
   struct Prepared {
     double t_s = 0;
+    bool held = false;  // its storage is kept when it is done with
     std::vector<tracking::WeightedReading> readings;
+  };
+  // An estimate of a batch, held until the batch's estimates go out in order.
+  struct Emitted {
+    size_t frame;  // the index in the batch of the frame that gave it
+    double t_s;
+    tracking::JointEstimate e;
   };
   struct JointTrack {
     const Joint* joint;
     std::unique_ptr<tracking::JointTracker> tracker;
     std::unique_ptr<tracking::JointSmoother> smoother;  // with smoothing only
-    std::optional<Prepared> pending, last_distal;
+    Prepared pending, last_distal, incoming;
     double period = 1.0;  // shortest frame interval seen, for the pairing window
     double last_p_t = -1;
+    PipelineCounts counts;  // this joint's share (all but frames)
+    std::vector<Emitted> emitted;  // in a batch
+    size_t frame = 0;  // the batch frame at hand
   };
+  // One weighted frame for one joint.
+  void feed(JointTrack& js, const UnitFrame& f, const std::vector<tracking::WeightedReading>& weighted);
   void solve(JointTrack& js, const Prepared& p, const Prepared* before, const Prepared* after);
+  void emit(JointTrack& js, double t_s, const tracking::JointEstimate& e);
 
   const Rig rig_;  // with the calibration's magnets
   std::map<std::string, calibration::SkinCorrection> skin_;
   EstimateSink sink_;
   PairSink pair_sink_;
   std::vector<JointTrack> joints_;
-  PipelineCounts counts_;
+  long frames_ = 0;
+  bool batching_ = false;
+  std::vector<tracking::WeightedReading> weighted_;  // feed()'s, reused
+  std::vector<size_t> merge_;
+  std::unique_ptr<WorkerPool> pool_;
 };
 
 class Pipeline {
@@ -102,6 +126,8 @@ class Pipeline {
   const std::map<std::string, double>& motion_noise() const { return motion_noise_; }
   // Every later track() also gives each solved pair to `s`.
   void on_pair(PairSink s) { pair_sink_ = std::move(s); }
+  // Joints tracked on `n` threads (1: on this one); the output is the same.
+  void set_threads(size_t n) { threads_ = n; }
 
  private:
   const Rig rig_;  // with the calibration's magnets
@@ -112,6 +138,7 @@ class Pipeline {
   tracking::LocalizerOptions options_;
   tracking::SmoothingOptions smoothing_;
   std::map<std::string, double> motion_noise_;
+  size_t threads_ = 1;
 };
 
 std::string format_counts(const PipelineCounts& c);

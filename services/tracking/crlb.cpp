@@ -7,6 +7,7 @@
 
 #include "common/physics/multipole_field.h"
 #include "tracking/joint_model.h"
+#include "tracking/small_cholesky.h"
 
 namespace magdot::tracking {
 
@@ -66,14 +67,14 @@ Eigen::Matrix<double, kParams, kParams> fisher(const Unit& u1, const Unit& u2, c
   return J.transpose() * weight.asDiagonal() * J;
 }
 
-// F is symmetric positive semi-definite: LDLT, and a vanishing pivot means
-// a direction the readings do not see (false).
+// F is symmetric positive semi-definite: a pivot of its Cholesky factor at
+// 1e-12 of its largest diagonal entry or below means a direction the
+// readings do not see (false).
 template <typename Matrix>
 bool invert(const Matrix& F, Matrix& Finv) {
-  const Eigen::LDLT<Matrix> ldlt(F);
-  const auto d = ldlt.vectorD();
-  if (ldlt.info() != Eigen::Success || d.minCoeff() <= 1e-12 * d.maxCoeff()) return false;
-  Finv = ldlt.solve(Matrix::Identity(F.rows(), F.cols()));
+  Matrix L;
+  if (!cholesky(F, L, 1e-12)) return false;
+  cholesky_inverse(L, Finv);
   return true;
 }
 
@@ -96,6 +97,10 @@ Params parameters_of(const Pose& truth, const Pose& p) {
 
 AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, const Pose& truth,
                             const SensorModel& model) {
+  return angle_bound(joint, truth, fisher(u1, u2, truth, model));
+}
+
+AngleBound angle_bound(const Joint& joint, const Pose& truth, const Eigen::Matrix<double, 12, 12>& information) {
   // The angles depend on the rotation alone: their gradient by central
   // differences of the SPEC §2 definitions.
   Eigen::Matrix<double, 2, kParams> G = Eigen::Matrix<double, 2, kParams>::Zero();
@@ -109,8 +114,8 @@ AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, 
     G(1, k) = wrap_deg(ap.phi_deg - am.phi_deg) / (2 * kStep);
   }
   Eigen::Matrix<double, kParams, kParams> Finv;
-  if (!invert(Eigen::Matrix<double, kParams, kParams>(fisher(u1, u2, truth, model)), Finv)) return unobservable();
-  const Eigen::Matrix2d C = G * Finv * G.transpose();
+  if (!invert(information, Finv)) return unobservable();
+  const Eigen::Matrix2d C = G.lazyProduct(Finv).lazyProduct(G.transpose());
   AngleBound out;
   out.covariance = Finv;
   out.sigma_theta_deg = std::sqrt(std::max(0.0, C(0, 0)));

@@ -24,6 +24,11 @@ struct AngleBound {
 AngleBound joint_angle_crlb(const Unit& proximal, const Unit& distal, const Joint& joint,
                             const Pose& s2_in_s1, const SensorModel& model);
 
+// The same bound from the Fisher information of the twelve parameters at
+// `s2_in_s1` (AngleBound::covariance's order): what the per-frame solve
+// leaves in its JᵀJ at the estimate, so it need not be computed again.
+AngleBound angle_bound(const Joint& joint, const Pose& s2_in_s1, const Eigen::Matrix<double, 12, 12>& information);
+
 // What an estimator knows of the joint, and so the bound it can reach:
 // kFree the per-frame solve above (a free relative pose, a background per
 // unit: 12 parameters); kJoint the joint's kinematics (JointGeometry: the

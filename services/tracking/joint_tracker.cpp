@@ -2,11 +2,14 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 
 #include "tracking/constrained_residual.h"
 #include "tracking/joint_model.h"
+#include "tracking/joint_pose_problem.h"
+#include "tracking/levenberg_marquardt.h"
 #include "tracking/paper_angles.h"
 #include "tracking/solver_options.h"
 #include "tracking/unit_residual.h"
@@ -17,8 +20,6 @@ namespace {
 // A frame is flagged when its χ² lies beyond what noise alone gives in one
 // frame of a thousand.
 constexpr double kResidualConfidence = 0.999;
-// Frames in the sliding sum of the uniform-field test.
-constexpr size_t kInterferenceWindow = 16;
 // The window sums overlapping frames, so its test is set stricter.
 constexpr double kWindowConfidence = 0.9999;
 
@@ -98,7 +99,7 @@ std::optional<JointEstimate> JointTracker::update(const std::vector<WeightedRead
   if (dof > 0 && e.chi2_per_dof * dof > chi2_quantile(dof, kResidualConfidence)) e.quality |= kQualityResidual;
   previous_ = e.s2_in_s1;
   e.angles = joint_angles(joint_, e.s2_in_s1.R);
-  e.sigma = joint_angle_crlb(u1_, u2_, joint_, e.s2_in_s1, model_);
+  e.sigma = angle_bound(joint_, e.s2_in_s1, best->information);
   if (reference_) test_uniform_field(e);
   return e;
 }
@@ -120,31 +121,43 @@ std::optional<JointTracker::PoseSolve> JointTracker::solve_pose(const std::vecto
                                                                 const std::vector<WeightedReading>& d,
                                                                 const Pose& from, const Eigen::Vector3d& g1_0,
                                                                 const Eigen::Vector3d& g2_0) const {
-  double w[3] = {0, 0, 0};
-  double t[3] = {from.t.x(), from.t.y(), from.t.z()};
-  double g1[3] = {g1_0.x(), g1_0.y(), g1_0.z()}, g2[3] = {g2_0.x(), g2_0.y(), g2_0.z()};
-  ceres::Problem problem;
-  int active = 0;
-  for (const auto* side : {&p, &d}) {
-    const bool prox = side == &p;
-    active += active_axes(*side);
-    const Magnet& partner = partner_of(prox);
-    const double octupole = octupole_of(partner);
-    problem.AddResidualBlock(new UnitResidual(*side, partner, octupole, prox, from.R), nullptr, w, t,
-                             prox ? g1 : g2);
-  }
+  const int active = active_axes(p) + active_axes(d);
   if (active < 18) return std::nullopt;
-  ceres::Solver::Options so = small_problem_options(options_.max_iterations);
-  // Warm starts are within a frame's motion: a few steps reach the noise
-  // floor, and tighter tolerances only spend time.
-  so.function_tolerance = 1e-8;
-  so.parameter_tolerance = 1e-8;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  const int dof = active - 12;
-  return PoseSolve{{from.R * rot_vec(Eigen::Vector3d(w[0], w[1], w[2])), Eigen::Vector3d(t[0], t[1], t[2])},
-                   Eigen::Vector3d(g1[0], g1[1], g1[2]), Eigen::Vector3d(g2[0], g2[1], g2[2]),
-                   dof > 0 ? 2.0 * summary.final_cost / dof : 0.0, dof};
+  const Magnet& m2 = partner_of(true);
+  const Magnet& m1 = partner_of(false);
+  JointPoseProblem problem({&p, &m2, octupole_of(m2)}, {&d, &m1, octupole_of(m1)}, from, g1_0, g2_0);
+  PoseSolve out;
+  double cost;
+  if (options_.frame_solver == FrameSolver::kFixedSize) {
+    LmOptions lm;
+    lm.max_iterations = options_.max_iterations;
+    lm.function_tolerance = options_.joint_function_tolerance;
+    lm.parameter_tolerance = options_.parameter_tolerance;
+    cost = levenberg_marquardt<JointPoseProblem::kParams>(problem, lm, &out.information).cost;
+  } else {
+    double w[3] = {0, 0, 0};
+    double t[3] = {from.t.x(), from.t.y(), from.t.z()};
+    double g1[3] = {g1_0.x(), g1_0.y(), g1_0.z()}, g2[3] = {g2_0.x(), g2_0.y(), g2_0.z()};
+    ceres::Problem cp;
+    cp.AddResidualBlock(new UnitResidual(p, m2, octupole_of(m2), true, from.R), nullptr, w, t, g1);
+    cp.AddResidualBlock(new UnitResidual(d, m1, octupole_of(m1), false, from.R), nullptr, w, t, g2);
+    ceres::Solver::Options so = small_problem_options(options_.max_iterations);
+    so.function_tolerance = options_.joint_function_tolerance;
+    so.parameter_tolerance = options_.parameter_tolerance;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &cp, &summary);
+    problem = JointPoseProblem({&p, &m2, octupole_of(m2)}, {&d, &m1, octupole_of(m1)},
+                               {from.R * rot_vec(Eigen::Vector3d(w[0], w[1], w[2])), Eigen::Vector3d(t[0], t[1], t[2])},
+                               Eigen::Vector3d(g1[0], g1[1], g1[2]), Eigen::Vector3d(g2[0], g2[1], g2[2]));
+    JointPoseProblem::Vector grad;
+    cost = problem.linearize(out.information, grad);
+  }
+  out.pose = problem.pose();
+  out.g1 = problem.background(0);
+  out.g2 = problem.background(1);
+  out.dof = active - 12;
+  out.chi2_per_dof = out.dof > 0 ? 2.0 * cost / out.dof : 0.0;
+  return out;
 }
 
 std::optional<JointTracker::PoseSolve> JointTracker::solve_with_restart(const std::vector<WeightedReading>& p,
@@ -231,10 +244,11 @@ Eigen::Vector3d JointTracker::refit_background(const std::vector<WeightedReading
                                                const Pose& pose) const {
   const Magnet& partner = partner_of(on_proximal);
   const double octupole = octupole_of(partner);
+  const PlacedMagnet placed = place_partner(partner, octupole, on_proximal, pose);
   Eigen::Vector3d num = Eigen::Vector3d::Zero(), den = Eigen::Vector3d::Zero();
   for (const auto& r : readings) {
     const Eigen::Vector3d w2 = r.inv_sigma.cwiseProduct(r.inv_sigma);
-    const Eigen::Vector3d b = joint_model_field(partner, octupole, on_proximal, pose, r.sensor_mm, nullptr, nullptr);
+    const Eigen::Vector3d b = placed_field(placed, r.sensor_mm, nullptr, nullptr);
     num += w2.cwiseProduct(r.b_uT - b);
     den += w2;
   }
@@ -334,13 +348,12 @@ void JointTracker::test_uniform_field(JointEstimate& e) {
   // magnet that stays near shows in their sum long before every single
   // frame exceeds its own quantile.
   const double stat = delta.dot(C.ldlt().solve(delta));
-  window_.push_back(stat);
+  if (window_size_ == kInterferenceWindow) window_sum_ -= window_[window_next_];
+  window_[window_next_] = stat;
   window_sum_ += stat;
-  if (window_.size() > kInterferenceWindow) {
-    window_sum_ -= window_.front();
-    window_.pop_front();
-  }
-  const int dof = 3 * static_cast<int>(window_.size());
+  window_next_ = (window_next_ + 1) % kInterferenceWindow;
+  window_size_ = std::min(window_size_ + 1, kInterferenceWindow);
+  const int dof = 3 * static_cast<int>(window_size_);
   if (stat > chi2_quantile(3, kResidualConfidence) || window_sum_ > chi2_quantile(dof, kWindowConfidence))
     e.quality |= kQualityInterference;
 }

@@ -12,7 +12,7 @@
 //    both units where the bias references are set, else one per unit (the
 //    bound of `magdot crlb --model joint+field` / `joint`).
 #include <cstdint>
-#include <deque>
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -71,6 +71,7 @@ class JointTracker {
     Eigen::Vector3d g1, g2;  // the units' backgrounds
     double chi2_per_dof;
     int dof;
+    Eigen::Matrix<double, 12, 12> information;  // JᵀJ at the solution
   };
 
   // The pose by the paper's construction from the two localisations (and,
@@ -127,7 +128,10 @@ class JointTracker {
   Eigen::Vector3d g1_ = Eigen::Vector3d::Zero(), g2_ = Eigen::Vector3d::Zero();  // backgrounds, warm start
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> reference_;
   std::optional<JointKinematics> kinematics_;
-  std::deque<double> window_;  // recent uniform-field test statistics
+  // Frames in the sliding sum of the uniform-field test.
+  static constexpr size_t kInterferenceWindow = 16;
+  std::array<double, kInterferenceWindow> window_{};  // recent test statistics, a ring
+  size_t window_size_ = 0, window_next_ = 0;
   double window_sum_ = 0.0;
   SensorModel model_;
 };

@@ -9,6 +9,8 @@
 
 #include "common/physics/dipole_field.h"
 #include "common/physics/multipole_field.h"
+#include "tracking/levenberg_marquardt.h"
+#include "tracking/magnet_problem.h"
 #include "tracking/magnet_residual.h"
 #include "tracking/solver_options.h"
 
@@ -25,15 +27,21 @@ constexpr double kPlausibleRange_mm = 300.0;
 
 }  // namespace
 
-std::vector<WeightedReading> weigh_readings(const Unit& unit, const UnitFrame& calibrated) {
-  std::vector<WeightedReading> out;
-  out.reserve(calibrated.readings.size());
-  for (const auto& r : calibrated.readings) {
-    WeightedReading w{unit.sensors_mm[r.sensor], r.b_uT, Eigen::Vector3d::Zero()};
+void weigh_readings(const Unit& unit, const UnitFrame& calibrated, std::vector<WeightedReading>& out) {
+  out.resize(calibrated.readings.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    const SensorReading& r = calibrated.readings[i];
+    WeightedReading& w = out[i];
+    w.sensor_mm = unit.sensors_mm[r.sensor];
+    w.b_uT = r.b_uT;
     const double inv = r.sigma_uT > 0 ? 1.0 / r.sigma_uT : 0.0;
     for (int a = 0; a < 3; ++a) w.inv_sigma[a] = (r.clipped_axes >> a) & 1u ? 0.0 : inv;
-    out.push_back(w);
   }
+}
+
+std::vector<WeightedReading> weigh_readings(const Unit& unit, const UnitFrame& calibrated) {
+  std::vector<WeightedReading> out;
+  weigh_readings(unit, calibrated, out);
   return out;
 }
 
@@ -118,74 +126,109 @@ MagnetEstimate MagnetLocalizer::global_solve(const std::vector<WeightedReading>&
   MagnetEstimate best;
   best.chi2 = std::numeric_limits<double>::infinity();
   for (const auto& c : global_start(readings)) {
-    const MagnetEstimate e = refine(readings, c);
+    const MagnetEstimate e = refine(readings, c, FrameSolver::kCeres);
     if (e.position_mm.norm() < kPlausibleRange_mm && e.chi2 < best.chi2) best = e;
   }
   best.global_start = true;
   return best;
 }
 
-MagnetEstimate MagnetLocalizer::refine(const std::vector<WeightedReading>& readings,
-                                       const MagnetEstimate& start) const {
-  double p[3], u[3], g[3];
-  Eigen::Map<Eigen::Vector3d>{p} = start.position_mm;
-  Eigen::Map<Eigen::Vector3d>{g} = start.background_uT;
-  const double scale = opt_.moment == Moment::kFixed ? magnet_.moment_Am2 : 1.0;
-  const double start_size = start.moment_Am2 > 0 ? start.moment_Am2 : magnet_.moment_Am2;
-  Eigen::Map<Eigen::Vector3d>{u} =
-      opt_.moment == Moment::kFixed ? start.moment_dir : Eigen::Vector3d(start.moment_dir * start_size);
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  problem.AddResidualBlock(new MagnetResidual(readings, scale, octupole()), nullptr, p, u, g);
-  if (opt_.moment == Moment::kFixed) problem.SetManifold(u, new ceres::SphereManifold<3>());
-  const ceres::Solver::Options so = small_problem_options(opt_.max_iterations);
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+namespace {
 
-  MagnetEstimate e;
-  e.position_mm = Eigen::Map<Eigen::Vector3d>{p};
-  const Eigen::Vector3d m = Eigen::Map<Eigen::Vector3d>{u} * scale;
+// The estimate of a solved problem: χ², the residual, and the covariance
+// from the solve's own information H at the solution (position, the
+// moment's parameters, background).
+template <bool kFixedMoment>
+void finish_estimate(const std::vector<WeightedReading>& readings, const MagnetProblem<kFixedMoment>& problem,
+                     const typename MagnetProblem<kFixedMoment>::Matrix& H, double scale, double octupole,
+                     MagnetEstimate& e) {
+  using Problem = MagnetProblem<kFixedMoment>;
+  e.position_mm = problem.position();
+  const Eigen::Vector3d m = problem.moment() * scale;
   e.moment_Am2 = m.norm();
   e.moment_dir = m / e.moment_Am2;
-  e.background_uT = Eigen::Map<Eigen::Vector3d>{g};
-  e.iterations = static_cast<int>(summary.iterations.size());
-  e.global_start = start.global_start;
-  // Covariance of position and moment from the Gauss-Newton information.
-  const int n = static_cast<int>(readings.size());
-  Eigen::MatrixXd J(3 * n, 9);
+  e.background_uT = problem.background();
   double sq = 0;
   int active = 0;
   e.chi2 = 0;
-  for (int i = 0; i < n; ++i) {
-    Eigen::Matrix3d Jp, Jm;
-    const Eigen::Vector3d b = MultipoleField::field(e.position_mm, m, readings[i].sensor_mm, octupole(), &Jp, &Jm);
-    const Eigen::Vector3d res = b + e.background_uT - readings[i].b_uT;
-    const auto W = readings[i].inv_sigma.asDiagonal();
-    J.block<3, 3>(3 * i, 0) = W * Jp;
-    J.block<3, 3>(3 * i, 3) = W * Jm;
-    J.block<3, 3>(3 * i, 6) = W * Eigen::Matrix3d::Identity();
-    e.chi2 += res.cwiseProduct(readings[i].inv_sigma).squaredNorm();
+  for (const WeightedReading& r : readings) {
+    const Eigen::Vector3d res =
+        weighted_magnet_residual(r, e.position_mm, m, octupole, e.background_uT, nullptr, nullptr);
+    e.chi2 += res.squaredNorm();
     for (int a = 0; a < 3; ++a)
-      if (readings[i].inv_sigma[a] > 0) sq += res[a] * res[a], ++active;
+      if (r.inv_sigma[a] > 0) sq += res[a] * res[a] / (r.inv_sigma[a] * r.inv_sigma[a]), ++active;
   }
   e.residual_uT = active ? std::sqrt(sq / active) : 0.0;
-  e.dof = active - (opt_.moment == Moment::kFixed ? 8 : 9);
-  // 9 × 9 and positive definite whenever the fit is determined (LDLT, not a QR).
-  const Eigen::Matrix<double, 9, 9> info = J.transpose() * J;
-  const Eigen::Matrix<double, 9, 9> cov = info.ldlt().solve(Eigen::Matrix<double, 9, 9>::Identity());
-  e.position_cov_mm2 = cov.block<3, 3>(0, 0);
-  // The direction's covariance is the moment's, projected off its own axis.
-  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - e.moment_dir * e.moment_dir.transpose();
-  e.direction_cov = P * cov.block<3, 3>(3, 3) * P / (e.moment_Am2 * e.moment_Am2);
+  e.dof = active - Problem::kParams;
+  // Positive definite whenever the fit is determined (LDLT, not a QR).
+  const typename Problem::Matrix cov = H.ldlt().solve(Problem::Matrix::Identity());
+  e.position_cov_mm2 = cov.template topLeftCorner<3, 3>();
+  if constexpr (kFixedMoment) {
+    // The direction moves in the tangent plane: B δ, B its basis.
+    const Eigen::Matrix<double, 3, 2> B = problem.tangent_basis(e.moment_dir);
+    e.direction_cov = B * cov.template block<2, 2>(3, 3) * B.transpose();
+  } else {
+    // The moment's covariance, projected off its own axis.
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - e.moment_dir * e.moment_dir.transpose();
+    e.direction_cov = P * cov.template block<3, 3>(3, 3) * P / (e.moment_Am2 * e.moment_Am2);
+  }
+}
+
+template <bool kFixedMoment>
+MagnetEstimate refine_as(const std::vector<WeightedReading>& readings, const MagnetEstimate& start, double scale,
+                         double octupole, FrameSolver solver, const LocalizerOptions& o) {
+  using Problem = MagnetProblem<kFixedMoment>;
+  const double start_size = start.moment_Am2 > 0 ? start.moment_Am2 : scale;
+  Problem problem(readings, scale, octupole, start.position_mm, kFixedMoment ? start.moment_dir : Eigen::Vector3d(start.moment_dir * start_size),
+                  start.background_uT);
+  MagnetEstimate e;
+  typename Problem::Matrix H;
+  if (solver == FrameSolver::kFixedSize) {
+    LmOptions lm;
+    lm.max_iterations = o.max_iterations;
+    lm.function_tolerance = o.localisation_function_tolerance;
+    lm.parameter_tolerance = o.parameter_tolerance;
+    e.iterations = levenberg_marquardt<Problem::kParams>(problem, lm, &H).iterations;
+  } else {
+    double p[3], u[3], g[3];
+    Eigen::Map<Eigen::Vector3d>{p} = problem.position();
+    Eigen::Map<Eigen::Vector3d>{u} = problem.moment();
+    Eigen::Map<Eigen::Vector3d>{g} = problem.background();
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem cp(po);
+    cp.AddResidualBlock(new MagnetResidual(readings, scale, octupole), nullptr, p, u, g);
+    if (kFixedMoment) cp.SetManifold(u, new ceres::SphereManifold<3>());
+    ceres::Solver::Options so = small_problem_options(o.max_iterations);
+    so.function_tolerance = o.localisation_function_tolerance;
+    so.parameter_tolerance = o.parameter_tolerance;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &cp, &summary);
+    e.iterations = static_cast<int>(summary.iterations.size());
+    problem = Problem(readings, scale, octupole, Eigen::Map<Eigen::Vector3d>{p}, Eigen::Map<Eigen::Vector3d>{u},
+                      Eigen::Map<Eigen::Vector3d>{g});
+    typename Problem::Vector grad;
+    problem.linearize(H, grad);
+  }
+  finish_estimate(readings, problem, H, scale, octupole, e);
+  e.global_start = start.global_start;
   return e;
+}
+
+}  // namespace
+
+MagnetEstimate MagnetLocalizer::refine(const std::vector<WeightedReading>& readings, const MagnetEstimate& start,
+                                       FrameSolver solver) const {
+  if (opt_.moment == Moment::kFixed)
+    return refine_as<true>(readings, start, magnet_.moment_Am2, octupole(), solver, opt_);
+  return refine_as<false>(readings, start, 1.0, octupole(), solver, opt_);
 }
 
 std::optional<MagnetEstimate> MagnetLocalizer::solve(const std::vector<WeightedReading>& readings) {
   if (active_axes(readings) < 12) return std::nullopt;
   MagnetEstimate e;
   if (previous_) {
-    e = refine(readings, *previous_);
+    e = refine(readings, *previous_, opt_.frame_solver);
     e.global_start = false;
     if (e.dof > 0 && e.chi2 / e.dof > opt_.lost_chi2_per_dof) e = global_solve(readings);
   } else {

@@ -34,11 +34,23 @@ enum class Moment { kFixed, kFree };
 // rig's cylinder added.
 enum class FieldModel { kDipole, kOctupole };
 
+// The solver of the warm per-frame solves: the fixed-size Levenberg–Marquardt
+// (levenberg_marquardt.h), or Ceres' (the same steps, with Ceres' per-solve
+// set-up). The global start and calibration always use Ceres.
+enum class FrameSolver { kFixedSize, kCeres };
+
 struct LocalizerOptions {
   Moment moment = Moment::kFixed;
   FieldModel field = FieldModel::kDipole;
   double lost_chi2_per_dof = 4.0;  // beyond this the track is lost: start globally
   int max_iterations = 30;
+  FrameSolver frame_solver = FrameSolver::kFixedSize;
+  // Stopping rules of the localiser's refinement and of the joint solve
+  // (relative fall of the cost, relative step); warm starts are within a
+  // frame's motion, and tighter tolerances only spend time.
+  double localisation_function_tolerance = 1e-6;
+  double joint_function_tolerance = 1e-8;
+  double parameter_tolerance = 1e-8;
   // The joint tracker: constrain the pose to the joint's calibrated
   // kinematics where the calibration holds them (false: the free solve).
   bool joint_model = true;
@@ -57,7 +69,8 @@ class MagnetLocalizer {
   std::vector<MagnetEstimate> global_start(const std::vector<WeightedReading>& readings) const;
   // The global start refined: the localisation without any prior.
   MagnetEstimate global_solve(const std::vector<WeightedReading>& readings) const;
-  MagnetEstimate refine(const std::vector<WeightedReading>& readings, const MagnetEstimate& start) const;
+  MagnetEstimate refine(const std::vector<WeightedReading>& readings, const MagnetEstimate& start,
+                        FrameSolver solver) const;
 
   double octupole() const { return opt_.field == FieldModel::kOctupole ? magnet_.octupole_mm2() : 0.0; }
 
@@ -74,5 +87,7 @@ double chi2_quantile(int dof, double p);
 // calibration stage recorded from the whole field each sensor saw; clipped
 // axes get weight 0.
 std::vector<WeightedReading> weigh_readings(const Unit& unit, const UnitFrame& calibrated);
+// The same into `out`, its storage reused (no allocation once it has grown).
+void weigh_readings(const Unit& unit, const UnitFrame& calibrated, std::vector<WeightedReading>& out);
 
 }  // namespace magdot::tracking

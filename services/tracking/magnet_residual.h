@@ -14,6 +14,20 @@
 
 namespace magdot::tracking {
 
+// One reading's weighted residual (field(p, m) + g − B) / σ, and its weighted
+// Jacobians by the position and by the moment vector: the arithmetic of this
+// cost function, of the fixed-size solve (magnet_problem.h) and of the
+// localiser's covariance.
+inline Eigen::Vector3d weighted_magnet_residual(const WeightedReading& r, const Eigen::Vector3d& p_mm,
+                                                const Eigen::Vector3d& m, double octupole_mm2,
+                                                const Eigen::Vector3d& g, Eigen::Matrix3d* d_position,
+                                                Eigen::Matrix3d* d_moment) {
+  const Eigen::Vector3d b = physics::MultipoleField::field(p_mm, m, r.sensor_mm, octupole_mm2, d_position, d_moment);
+  if (d_position) *d_position = r.inv_sigma.asDiagonal() * *d_position;
+  if (d_moment) *d_moment = r.inv_sigma.asDiagonal() * *d_moment;
+  return (b + g - r.b_uT).cwiseProduct(r.inv_sigma);
+}
+
 // Parameters: the magnet's position (mm), its moment (the direction when
 // `scale` is the fixed magnitude, the moment vector itself when `scale` is
 // 1) and the background field (µT). `readings` must outlive the residual.
@@ -31,14 +45,12 @@ class MagnetResidual : public ceres::CostFunction {
     Eigen::Matrix3d Jp, Jm;
     for (size_t i = 0; i < readings_.size(); ++i) {
       const WeightedReading& r = readings_[i];
-      const Eigen::Vector3d b = physics::MultipoleField::field(p, scale_ * u, r.sensor_mm, octupole_,
-                                                               jac ? &Jp : nullptr, jac ? &Jm : nullptr);
-      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} = (b + g - r.b_uT).cwiseProduct(r.inv_sigma);
+      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} =
+          weighted_magnet_residual(r, p, scale_ * u, octupole_, g, jac ? &Jp : nullptr, jac ? &Jm : nullptr);
       if (!jac) continue;
-      const auto W = r.inv_sigma.asDiagonal();
-      if (jac[0]) Eigen::Map<RowMajor>{jac[0] + 9 * i} = W * Jp;
-      if (jac[1]) Eigen::Map<RowMajor>{jac[1] + 9 * i} = W * (scale_ * Jm);
-      if (jac[2]) Eigen::Map<RowMajor>{jac[2] + 9 * i} = W * Eigen::Matrix3d::Identity();
+      if (jac[0]) Eigen::Map<RowMajor>{jac[0] + 9 * i} = Jp;
+      if (jac[1]) Eigen::Map<RowMajor>{jac[1] + 9 * i} = scale_ * Jm;
+      if (jac[2]) Eigen::Map<RowMajor>{jac[2] + 9 * i} = r.inv_sigma.asDiagonal();
     }
     return true;
   }

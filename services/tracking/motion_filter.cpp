@@ -123,7 +123,7 @@ double AngleTrack::update(double t_s, double z, double r, bool restart, bool* do
   any_ = true;
   t_last_ = t_s;
   last_ = s;
-  steps_.push_back(s);
+  if (hold_) steps_.push_back(s);
   return ll;
 }
 
@@ -155,8 +155,8 @@ std::vector<std::pair<double, double>> AngleTrack::smoothed(size_t count) const 
 }
 
 JointSmoother::JointSmoother(int dof, const SmoothingOptions& options, Emit emit)
-    : dof_(dof), o_(options), emit_(std::move(emit)), theta_(options.motion_noise, false),
-      phi_(options.motion_noise, true) {
+    : dof_(dof), o_(options), emit_(std::move(emit)), theta_(options.motion_noise, false, o_.mode != Smoothing::kCausal),
+      phi_(options.motion_noise, true, o_.mode != Smoothing::kCausal) {
   if (!(o_.motion_noise > 0) || !std::isfinite(o_.motion_noise))
     fail("", 0, "--motion-noise", "a live filter needs a motion noise > 0 (deg^2/s^3)");
 }
@@ -190,14 +190,10 @@ void JointSmoother::push(double t_s, const JointEstimate& e) {
   bool downweighted = false;
   update_tracks(theta_, phi_, dof_, measurement_of(t_s, e), &downweighted);
   if (downweighted) ++downweighted_;
+  // Causal: out at once, nothing held (so nothing allocated a frame).
+  if (o_.mode == Smoothing::kCausal) return emit_(t_s, with_posterior(e, theta_.filtered(), phi_.filtered()));
   waiting_.emplace_back(t_s, e);
-  if (o_.mode == Smoothing::kCausal) {
-    const JointEstimate out = with_posterior(e, theta_.filtered(), phi_.filtered());
-    waiting_.clear();
-    theta_.drop_front(theta_.held());
-    phi_.drop_front(phi_.held());
-    emit_(t_s, out);
-  } else if (o_.mode == Smoothing::kLag) {
+  if (o_.mode == Smoothing::kLag) {
     size_t due = 0;
     while (due < waiting_.size() && waiting_[due].first <= t_s - o_.lag_s) ++due;
     if (due) emit_front(due);

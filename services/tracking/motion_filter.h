@@ -64,7 +64,8 @@ class AngleTrack {
     Eigen::Vector2d x_pred = Eigen::Vector2d::Zero(), x = Eigen::Vector2d::Zero();
     Eigen::Matrix2d p_pred = Eigen::Matrix2d::Zero(), p = Eigen::Matrix2d::Zero();
   };
-  AngleTrack(double q, bool circular) : q_(q), circular_(circular) {}
+  // `hold`: keep the steps for smoothing (a causal filter needs only the last).
+  AngleTrack(double q, bool circular, bool hold = true) : q_(q), circular_(circular), hold_(hold) {}
   // A measurement z of variance r at t_s (r not finite: none, a prediction
   // only). Returns its log-likelihood under the track (0 for a start or a
   // prediction); `downweighted` tells whether the gate raised r.
@@ -81,6 +82,7 @@ class AngleTrack {
   double out(double x) const;
   double q_;
   bool circular_;
+  bool hold_;
   double t_last_ = 0;
   bool any_ = false;
   int gated_run_ = 0;  // innovations beyond the gate in a row

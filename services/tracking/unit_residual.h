@@ -18,6 +18,19 @@
 
 namespace magdot::tracking {
 
+// One reading's weighted residual (b + g − B) / σ under the joint model, the
+// partner's magnet placed (place_partner), and its weighted Jacobians by a
+// right increment of R12 (at ω = 0) and by t12: the arithmetic of this cost
+// function and of the fixed-size solve (joint_pose_problem.h).
+inline Eigen::Vector3d weighted_joint_residual(const WeightedReading& r, const PlacedMagnet& partner,
+                                               const Eigen::Vector3d& g, Eigen::Matrix3d* d_rotation,
+                                               Eigen::Matrix3d* d_translation) {
+  const Eigen::Vector3d b = placed_field(partner, r.sensor_mm, d_rotation, d_translation);
+  if (d_rotation) *d_rotation = r.inv_sigma.asDiagonal() * *d_rotation;
+  if (d_translation) *d_translation = r.inv_sigma.asDiagonal() * *d_translation;
+  return (b + g - r.b_uT).cwiseProduct(r.inv_sigma);
+}
+
 // Parameters: ω (rad, the rotation R0 · exp([ω]×) of S2 in S1), t12 (mm)
 // and the unit's background field (µT). `readings` and `partner` must
 // outlive the residual.
@@ -36,16 +49,15 @@ class UnitResidual : public ceres::CostFunction {
     const Eigen::Matrix3d Jw = jac && jac[0] ? right_jacobian(w) : Eigen::Matrix3d::Identity();
     using RowMajor = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
     Eigen::Matrix3d Jr, Jt;
+    const PlacedMagnet placed = place_partner(partner_, octupole_, on_proximal_, pose);
     for (size_t i = 0; i < readings_.size(); ++i) {
       const WeightedReading& r = readings_[i];
-      const Eigen::Vector3d b = joint_model_field(partner_, octupole_, on_proximal_, pose, r.sensor_mm,
-                                                  jac ? &Jr : nullptr, jac ? &Jt : nullptr);
-      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} = (b + g - r.b_uT).cwiseProduct(r.inv_sigma);
+      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} =
+          weighted_joint_residual(r, placed, g, jac ? &Jr : nullptr, jac ? &Jt : nullptr);
       if (!jac) continue;
-      const auto W = r.inv_sigma.asDiagonal();
-      if (jac[0]) Eigen::Map<RowMajor>{jac[0] + 9 * i} = W * Jr * Jw;
-      if (jac[1]) Eigen::Map<RowMajor>{jac[1] + 9 * i} = W * Jt;
-      if (jac[2]) Eigen::Map<RowMajor>{jac[2] + 9 * i} = W * Eigen::Matrix3d::Identity();
+      if (jac[0]) Eigen::Map<RowMajor>{jac[0] + 9 * i} = Jr * Jw;
+      if (jac[1]) Eigen::Map<RowMajor>{jac[1] + 9 * i} = Jt;
+      if (jac[2]) Eigen::Map<RowMajor>{jac[2] + 9 * i} = r.inv_sigma.asDiagonal();
     }
     return true;
   }

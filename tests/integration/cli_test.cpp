@@ -185,6 +185,37 @@ TEST(Cli, ReplayMemoryStaysFlatWithLength) {
   EXPECT_LT(rss[1], rss[0] + 2048);
 }
 
+// Issue 16: the joints tracked on several threads give the very bytes one
+// thread gives, with and without the motion filter; a bad count is refused.
+TEST(Cli, ReplayOnSeveralThreadsWritesWhatOneThreadWrites) {
+  const std::string dir = test::scratch_dir("cli_replay_threads");
+  const std::string rig = test::source_path("config/rigs/body.yaml");
+  // The body demo: ten joints, 20 s at 50 Hz.
+  test::write_file(dir + "/s.yaml", test::read_file(test::source_path("config/scenarios/body_demo.yaml")));
+  ASSERT_EQ(run_magdot({"simulate", "--rig", rig, "--scenario", dir + "/s.yaml", "--out", dir}).exit_code, 0);
+  ASSERT_EQ(run_magdot({"calibrate", "bias", "--rig", rig, "--input", dir + "/bias.csv", "--out", dir + "/c.yaml"})
+                .exit_code,
+            0);
+  for (const std::string smooth : {"none", "lag:0.2"}) {
+    std::string out[3];
+    for (int threads : {1, 2, 3}) {
+      const std::string a = dir + "/a" + std::to_string(threads) + ".csv";
+      const auto r = run_magdot({"replay", "--rig", rig, "--cal", dir + "/c.yaml", "--input", dir + "/session.csv",
+                                 "--out", a, "--smooth", smooth, "--motion-noise", "400000", "--threads",
+                                 std::to_string(threads)});
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      out[threads - 1] = test::read_file(a);
+    }
+    EXPECT_GT(lines(out[0]), 10 * 1000) << smooth;  // ten joints, 50 Hz, 20 s
+    EXPECT_TRUE(out[1] == out[0]) << smooth << ": two threads wrote other rows than one";
+    EXPECT_TRUE(out[2] == out[0]) << smooth << ": three threads wrote other rows than one";
+  }
+  const auto bad = run_magdot({"replay", "--rig", rig, "--input", dir + "/session.csv", "--out", dir + "/x.csv",
+                               "--threads", "0"});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--threads"), std::string::npos) << bad.err;
+}
+
 // Issue 2: a 300 MB recording is summarised with peak memory under 64 MB.
 TEST(Cli, RecordingInfoMemoryStaysFlatOn300MB) {
   // AddressSanitizer keeps freed memory in quarantine (256 MB): resident

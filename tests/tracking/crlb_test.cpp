@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <random>
 
 #include "common/kinematics.h"
 #include "common/physics/multipole_field.h"
@@ -128,6 +130,32 @@ TEST(Crlb, ABallJointsModelsLowerBothAngles) {
     EXPECT_LE(field.sigma_theta_deg, joint.sigma_theta_deg) << a.theta_deg;
     EXPECT_LE(field.sigma_phi_deg, joint.sigma_phi_deg) << a.theta_deg;
   }
+}
+
+}  // namespace
+}  // namespace magdot::tracking
+
+namespace magdot::tracking {
+namespace {
+
+// The bound's covariance is the information's inverse: a full, ill-scaled
+// information (as the solve's JᵀJ is: rad, mm and µT side by side).
+TEST(Crlb, TheBoundsCovarianceInvertsTheInformation) {
+  const Rig rig = load_rig(test::source_path("config/rigs/elbow.yaml"));
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n01;
+  Eigen::Matrix<double, 12, 30> J;
+  for (int i = 0; i < 12; ++i)
+    for (int k = 0; k < 30; ++k) J(i, k) = n01(rng) * std::pow(10.0, i % 4);
+  const Eigen::Matrix<double, 12, 12> F = J * J.transpose();
+  const AngleBound b = angle_bound(rig.joints[0], {rot_z(200.0), Eigen::Vector3d(-20, 45, 1)}, F);
+  ASSERT_TRUE(b.observable);
+  EXPECT_LT((b.covariance * F - Eigen::Matrix<double, 12, 12>::Identity()).cwiseAbs().maxCoeff(), 1e-9);
+  // A direction the information does not see is no bound.
+  Eigen::Matrix<double, 12, 12> singular = F;
+  singular.row(5).setZero();
+  singular.col(5).setZero();
+  EXPECT_FALSE(angle_bound(rig.joints[0], {rot_z(200.0), Eigen::Vector3d(-20, 45, 1)}, singular).observable);
 }
 
 }  // namespace

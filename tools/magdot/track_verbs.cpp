@@ -1,7 +1,10 @@
 // magdot localize, replay and eval (SPEC §5); the recording a raw CSV or
 // an MCAP file of `magdot echo --format mcap`.
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <thread>
 
 #include "common/atomic_file.h"
 #include "common/calibration_file.h"
@@ -25,6 +28,7 @@ struct TrackOpts {
   tracking::Method method = tracking::Method::kJoint;
   tracking::LocalizerOptions localizer;
   tracking::SmoothingOptions smoothing;
+  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
 };
 
 void add_track_options(CLI::App* cmd, TrackOpts& o, const char* out_help, bool with_method) {
@@ -70,11 +74,16 @@ void add_track_verbs(CLI::App& app) {
   auto* rep = app.add_subcommand("replay", "Track every joint of a recording (joint angles CSV)");
   add_track_options(rep, *ro, "Joint angles CSV to write", true);
   cli::add_smoothing_options(rep, ro->smoothing, true, true);
+  rep->add_option("--threads", ro->threads,
+                  "Track the joints on this many threads (default: every core, here " +
+                      std::to_string(ro->threads) + "); the output is the same for any number")
+      ->check(CLI::Range(1u, 256u));
   rep->callback([ro] {
     const Rig rig = load_rig(ro->rig);
     std::optional<calibration::Calibration> cal;
     if (!ro->cal.empty()) cal = calibration::load_calibration(ro->cal);
     Pipeline p(rig, cal ? &*cal : nullptr, ro->method, ro->localizer, ro->smoothing);
+    p.set_threads(ro->threads);
     Progress progress("replay");
     const auto source = dds::open_frame_source(ro->input, rig);
     const PipelineCounts c = p.replay(*source, ro->out, [&](double f) { progress.update(f); });
