@@ -12,3 +12,10 @@ magdot_bench(recording_bench SOURCES recording_bench.cpp LIBS magdot_common)
 magdot_bench(simulator_bench SOURCES simulator_bench.cpp LIBS magdot_acquisition magdot_tracking)
 magdot_bench(tracking_bench SOURCES tracking_bench.cpp LIBS magdot_pipeline magdot_acquisition)
 magdot_bench(dds_bench SOURCES dds_bench.cpp LIBS magdot_dds)
+
+# The live pipeline end to end: real service processes, so it runs the
+# tests' process helpers.
+magdot_bench(live_bench SOURCES live_bench.cpp ${PROJECT_SOURCE_DIR}/tests/support/test_support.cpp LIBS magdot_dds)
+target_include_directories(live_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(live_bench PRIVATE MAGDOT_BIN="${CMAKE_BINARY_DIR}/bin/magdot")
+add_dependencies(live_bench magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)

@@ -13,6 +13,7 @@ mkdir -p "$root/docs/benchmarks"
 # runs apart on all of them.
 for b in "$build"/bench/*_bench; do
   name=$(basename "$b")
+  [ "$name" = live_bench ] && continue
   echo "==> $name"
   taskset -c 0 "$b" --benchmark_filter=-BM_ReplayBodyWalk \
     --benchmark_out="$root/docs/benchmarks/$name.json" --benchmark_out_format=json
@@ -20,6 +21,8 @@ done
 echo "==> tracking_bench, replay on 1 and 2 threads (all cores)"
 "$build/bench/tracking_bench" --benchmark_filter=BM_ReplayBodyWalk \
   --benchmark_out="$root/docs/benchmarks/tracking_threads_bench.json" --benchmark_out_format=json
+echo "==> live_bench, the four services end to end (processes, all cores; an otherwise idle machine)"
+"$build/bench/live_bench" --benchmark_out="$root/docs/benchmarks/live_bench.json" --benchmark_out_format=json
 
 # The targets of the issues; a missed one fails this script.
 value() {  # value FILE BENCHMARK FIELD
@@ -47,7 +50,23 @@ check "replay throughput on one core (issue 16)" "$(value tracking_bench BM_Repl
 one=$(value tracking_threads_bench BM_ReplayBodyWalk/1/iterations:3/real_time unit_frames_per_s)
 two=$(value tracking_threads_bench BM_ReplayBodyWalk/2/iterations:3/real_time unit_frames_per_s)
 check "replay --threads 2 over one thread, body walk (issue 16)" "$(awk -v a="$two" -v b="$one" 'BEGIN { print a / b }')" ">=" 1.7 x
+live=BM_LiveBody/iterations:1/real_time
+check "live body at 200 Hz: frame to angle, p99 (issue 16)" "$(value live_bench $live frame_to_angle_p99_us)" "<=" 2000 us
+check "live body at 200 Hz: frame to skeleton, p99 (issue 16)" "$(value live_bench $live frame_to_skeleton_p99_us)" "<=" 5000 us
+check "live body at 200 Hz: all services' CPU (issue 16)" "$(value live_bench $live cpu_all_services_pct)" "<=" 25 "% of a core"
 echo "==> recorded (no target)"
+for hop in calibration tracking body_model delivery; do
+  printf '  %-58s %12.4g %s\n' "live body, hop $hop: p50 / p99 / max" "$(value live_bench $live hop_${hop}_p50_us)" \
+    "/ $(value live_bench $live hop_${hop}_p99_us) / $(value live_bench $live hop_${hop}_max_us) us"
+done
+for s in acquisition calibration tracking body_model; do
+  printf '  %-58s %12.4g %s\n' "live body, CPU of $s" "$(value live_bench $live cpu_${s}_pct)" "% of a core"
+done
+for speed in 5 10 20 40; do
+  e=BM_LiveElbow/$speed/iterations:1/real_time
+  printf '  %-58s %12.4g %s\n' "live elbow at $((200 * speed)) Hz: frame to angle p50 / p99" \
+    "$(value live_bench $e frame_to_angle_p50_us)" "/ $(value live_bench $e frame_to_angle_p99_us) us, services' CPU $(value live_bench $e cpu_all_services_pct) %"
+done
 for mode in 0:open 1:secured; do
   printf '  %-58s %12.4g %s\n' "DDS unit-frame stream between participants, ${mode#*:}" \
     "$(value dds_bench "BM_UnitFrameStream/${mode%%:*}/iterations:5/real_time" frames_per_s)" "frames/s"

@@ -102,7 +102,15 @@ void TrackingStage::feed(JointTrack& js, const UnitFrame& f, const std::vector<t
     if (js.last_p_t >= 0 && f.t_s > js.last_p_t) js.period = std::min(js.period, f.t_s - js.last_p_t);
     js.last_p_t = f.t_s;
     if (js.pending.held) solve(js, js.pending, before, nullptr);
-    std::swap(js.pending, in);
+    // Frames come in time order: with a distal frame at or after this one's
+    // time in hand, no later one can be nearer, so the pair is solved now
+    // rather than at the next distal frame (a frame period of latency live).
+    if (before && before->t_s >= f.t_s) {
+      js.pending.held = false;
+      solve(js, in, before, nullptr);
+    } else {
+      std::swap(js.pending, in);
+    }
   } else {
     if (js.pending.held) {
       solve(js, js.pending, before, &in);
@@ -120,6 +128,12 @@ void TrackingStage::feed(const UnitFrame& f) {
     if (!weighed) tracking::weigh_readings(*rig_.find_unit(f.unit), f, weighted_), weighed = true;
     feed(js, f, weighted_);
   }
+}
+
+void TrackingStage::feed(size_t joint, const UnitFrame& f, bool count) {
+  if (count) ++frames_;
+  tracking::weigh_readings(*rig_.find_unit(f.unit), f, weighted_);
+  feed(joints_.at(joint), f, weighted_);
 }
 
 void TrackingStage::feed(const std::vector<UnitFrame>& frames, const std::vector<std::vector<tracking::WeightedReading>>& weighted,

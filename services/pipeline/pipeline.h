@@ -57,6 +57,11 @@ class TrackingStage {
   // estimates in the order feed() gives them.
   void feed(const std::vector<UnitFrame>& calibrated,
             const std::vector<std::vector<tracking::WeightedReading>>& weighted, size_t threads);
+  // One joint's share of a frame (`joint`: its index in the rig), for a
+  // caller that keeps each joint's two streams in time order apart, so a
+  // joint waits for no other's units (the tracking service). `count`: the
+  // frame is counted here; a frame of units shared by joints, by one of them.
+  void feed(size_t joint, const UnitFrame& calibrated, bool count);
   void on_pair(PairSink s) { pair_sink_ = std::move(s); }
   // Solves the frames still waiting for a later partner frame.
   void finish();

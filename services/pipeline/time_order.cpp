@@ -40,6 +40,11 @@ void TimeOrderBuffer::push(UnitFrame f) {
 
 void TimeOrderBuffer::flush() { release_until(std::numeric_limits<double>::infinity()); }
 
+std::optional<double> TimeOrderBuffer::earliest() const {
+  if (held_.empty()) return std::nullopt;
+  return held_.begin()->first.first;
+}
+
 void TimeOrderBuffer::restart() {
   flush();
   for (auto& [unit, latest] : latest_) latest = -std::numeric_limits<double>::infinity();

@@ -9,6 +9,7 @@
 // quiet). The window is the latency paid for order.
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -29,6 +30,10 @@ class TimeOrderBuffer {
   void push(UnitFrame f);
   // Releases everything held, in time order.
   void flush();
+  // Releases the frames held at or before `t`, in time order.
+  void release_until(double t);
+  // The time of the earliest frame held; nullopt when none is.
+  std::optional<double> earliest() const;
   // Flushes, then starts afresh: a source started a new session, whose
   // frame times need not follow the old ones.
   void restart();
@@ -39,7 +44,6 @@ class TimeOrderBuffer {
   long late() const { return late_; }
 
  private:
-  void release_until(double t);
 
   std::map<std::string, double> latest_;  // per unit: the newest time seen
   std::multimap<std::pair<double, long>, UnitFrame> held_;  // by (time, arrival)

@@ -150,12 +150,9 @@ TEST(CalibrationService, RefusesAndCountsEveryBadFrame) {
   EXPECT_EQ(got, sent_good);
 }
 
-// Frames of the simulated elbow, calibrated (no calibration file: σ set).
-std::vector<UnitFrame> elbow_frames(double seconds) {
-  const Rig& rig = elbow_rig();
-  const YAML::Node y = YAML::Load("seed: 3\nrate_hz: 50\nduration_s: " + std::to_string(seconds) +
-                                  "\nmotions: {elbow: [{sweep: {from_deg: 10, to_deg: 100, period_s: 4}}]}\n");
-  const sim::Scenario sc = sim::parse_scenario(y, "test", rig);
+// Frames of a simulated scenario, calibrated (no calibration file: σ set).
+std::vector<UnitFrame> simulated_frames(const Rig& rig, const std::string& scenario) {
+  const sim::Scenario sc = sim::parse_scenario(YAML::Load(scenario), "test", rig);
   struct Keep : sim::SimulationSink {
     std::vector<UnitFrame> frames;
     void frame(const UnitFrame& f) override { frames.push_back(f); }
@@ -164,6 +161,52 @@ std::vector<UnitFrame> elbow_frames(double seconds) {
   const calibration::FrameCorrector corrector(rig, nullptr);
   for (auto& f : keep.frames) corrector.apply(f);
   return keep.frames;
+}
+
+// Frames of the simulated elbow.
+std::vector<UnitFrame> elbow_frames(double seconds) {
+  return simulated_frames(elbow_rig(), "seed: 3\nrate_hz: 50\nduration_s: " + std::to_string(seconds) +
+                                           "\nmotions: {elbow: [{sweep: {from_deg: 10, to_deg: 100, period_s: 4}}]}\n");
+}
+
+// A joint waits for its own units' frames only: with one unit of the body
+// gone quiet, the other joints' angles keep coming while the frames do
+// (with one time order for all units, they waited for the quiet unit until
+// thousands of frames were held).
+TEST(TrackingService, AQuietUnitHoldsUpItsOwnJointOnly) {
+  const Rig rig = load_rig(test::source_path("config/rigs/body.yaml"));
+  tracking::TrackingServiceOptions o;
+  o.reorder_window_s = 0;
+  tracking::TrackingService service(rig, o, test_domain());
+  dds::Node peer("test-peer", test_domain());
+  dds::Writer<msg::CalibrationDocPubSubType> doc_out(peer, dds::kCalibrationTopic, dds::Durability::kLatched);
+  dds::Writer<msg::UnitFramePubSubType> out(peer, dds::kCalibratedTopic);
+  msg::CalibrationDoc doc;
+  doc.rig(dds::rig_name(rig));
+  ASSERT_TRUE(doc_out.write(doc));
+  ASSERT_TRUE(step_until(service, [&] { return service.calibrated(); }));
+  ASSERT_TRUE(out.wait_for_readers(1, milliseconds(20000)));
+
+  // Two seconds at 50 Hz; the last joint's distal unit stops after 0.2 s.
+  const std::vector<UnitFrame> frames = simulated_frames(
+      rig, "seed: 5\nrate_hz: 50\nduration_s: 2\nmotions: {knee_l: [{gait: {style: walk, duration_s: 2}}]}\n");
+  const std::string quiet = rig.joints.back().distal;
+  std::map<std::string, uint64_t> seq;
+  dds::Count sent = 0;
+  for (const auto& f : frames) {
+    if (f.unit == quiet && f.t_s > 0.2) continue;
+    msg::UnitFrame m = dds::calibrated_frame_msg(f, 1, seq[f.unit]++);
+    ASSERT_TRUE(out.write(m));
+    ++sent;
+  }
+  // Every other joint's angle of every frame but its last, before any stop
+  // or pause: 99 a joint.
+  const dds::Count others = 99 * (rig.joints.size() - 1);
+  ASSERT_LT(sent, 4096u);  // fewer than the frames the service holds at most
+  EXPECT_TRUE(step_until(service, [&] { return service.counters().published >= others; }))
+      << dds::format_counters("tracking", service.counters());
+  service.stop(milliseconds(5000));
+  EXPECT_EQ(service.counters().unaccounted(), 0) << dds::format_counters("tracking", service.counters());
 }
 
 // A restarted source (a new session, times from 0 again) is taken at once:

@@ -27,6 +27,8 @@ TrackingService::TrackingService(const Rig& rig, const TrackingServiceOptions& o
       poses_out_(node_, dds::kMagnetPoseTopic),
       cal_in_(node_, dds::kCalibrationTopic, dds::Durability::kLatched),
       in_(node_, dds::kCalibratedTopic) {
+  for (size_t k = 0; k < rig_.joints.size(); ++k)
+    for (const std::string* u : {&rig_.joints[k].proximal, &rig_.joints[k].distal}) joints_of_[*u].push_back(k);
   std::fprintf(stderr, "magdot-tracking: waiting for %s\n", dds::kCalibrationTopic);
 }
 
@@ -52,18 +54,21 @@ void TrackingService::take_calibration(const msg::CalibrationDoc& d) {
   stage_ = std::make_unique<pipeline::TrackingStage>(
       rig_, cal_ ? &*cal_ : nullptr, o_.method, o_.localizer,
       [this](const Joint& j, double t, const JointEstimate& e) { publish(j, t, e); }, o_.smoothing);
-  // Frames go to the stage in time order across units, as replay reads them.
-  std::vector<std::string> units;
-  for (const auto& j : rig_.joints) units.push_back(j.proximal), units.push_back(j.distal);
-  order_ = std::make_unique<pipeline::TimeOrderBuffer>(units, o_.reorder_window_s, kMaxHeld, [this](const UnitFrame& f) {
-    stage_->feed(f);
-  });
+  // Each joint's frames go to the stage in time order across its two units,
+  // as replay reads them; a frame is counted by the first of its joints.
+  order_.clear();
+  for (size_t k = 0; k < rig_.joints.size(); ++k) {
+    const Joint& j = rig_.joints[k];
+    order_.push_back(std::make_unique<pipeline::TimeOrderBuffer>(
+        std::vector<std::string>{j.proximal, j.distal}, o_.reorder_window_s, kMaxHeld,
+        [this, k](const UnitFrame& f) { stage_->feed(k, f, joints_of_.at(f.unit).front() == k); }));
+  }
 }
 
 void TrackingService::publish(const Joint& j, double t, const JointEstimate& e) {
   // The proximal frame this estimate belongs to; it and the frames before
   // it are done with.
-  auto& q = in_flight_[j.proximal];
+  auto& q = in_flight_[j.id];
   const auto at = q.find(t);
   const dds::Count seq = at == q.end() ? 0 : at->second;
   q.erase(q.begin(), q.upper_bound(t));
@@ -82,25 +87,43 @@ void TrackingService::handle(const msg::UnitFrame& m) {
     // A new session of a unit (its source restarted): its frame times start
     // afresh, so what waits is solved and the order starts anew.
     auto [it, fresh] = session_.try_emplace(f.unit, m.session());
+    const auto of = joints_of_.find(f.unit);
     if (!fresh && it->second != m.session()) {
       drain();
-      order_->restart();
-      in_flight_[f.unit].clear();
+      for (auto& o : order_) o->restart();
+      if (of != joints_of_.end())
+        for (size_t k : of->second) in_flight_[rig_.joints[k].id].clear();
       it->second = m.session();
     }
-    auto& q = in_flight_[f.unit];
-    q[f.t_s] = m.seq();
-    if (q.size() > kMaxHeld + 2) q.erase(q.begin());
     c_.stream_stamp_ns = std::max(c_.stream_stamp_ns, m.stamp_ns());
-    order_->push(std::move(f));
+    if (of == joints_of_.end()) {  // a unit of no joint: counted, and done with
+      stage_->feed(f);
+      return;
+    }
+    for (size_t k : of->second) {
+      if (rig_.joints[k].proximal != f.unit) continue;
+      auto& q = in_flight_[rig_.joints[k].id];
+      q[f.t_s] = m.seq();
+      if (q.size() > kMaxHeld + 2) q.erase(q.begin());
+    }
+    for (size_t i = 0; i + 1 < of->second.size(); ++i) order_[of->second[i]]->push(f);
+    order_[of->second.back()]->push(std::move(f));
   } catch (const Error& e) {
     c_.refuse("magdot-tracking", e.key(), e.what());
   }
 }
 
 void TrackingService::drain() {
-  if (!order_) return;
-  order_->flush();
+  if (!stage_) return;
+  // In time order across the joints, as one stream would have given them:
+  // the body model takes every joint's readings in step.
+  for (;;) {
+    std::optional<double> next;
+    for (const auto& o : order_)
+      if (const auto t = o->earliest(); t && (!next || *t < *next)) next = t;
+    if (!next) break;
+    for (auto& o : order_) o->release_until(*next);
+  }
   stage_->finish();
 }
 
@@ -144,10 +167,14 @@ void TrackingService::stop(std::chrono::milliseconds deadline) {
                                                               end - std::chrono::steady_clock::now())));
   sync();
   dds::count_latency(c_, in_);
-  if (stage_)
-    std::fprintf(stderr, "magdot-tracking: %s, %llu out of time order, %llu came after a later frame of their unit\n",
-                 pipeline::format_counts(stage_->counts()).c_str(), static_cast<unsigned long long>(order_->late()),
-                 gaps_.reordered());
+  if (stage_) {
+    long late = 0;
+    for (const auto& o : order_) late += o->late();
+    std::fprintf(stderr,
+                 "magdot-tracking: %s, %ld out of time order (in a joint's streams), %llu came after a later frame "
+                 "of their unit\n",
+                 pipeline::format_counts(stage_->counts()).c_str(), late, gaps_.reordered());
+  }
   if (unsent_poses_ > 0) std::fprintf(stderr, "magdot-tracking: %llu magnet poses not sent\n", unsent_poses_);
   status_.final(c_);
 }

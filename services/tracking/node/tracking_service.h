@@ -25,8 +25,9 @@ namespace magdot::tracking {
 struct TrackingServiceOptions {
   Method method = Method::kJoint;
   LocalizerOptions localizer;
-  // Seconds of frame time a unit's frame may arrive behind later frames and
-  // still be paired in order: the latency paid for order.
+  // Seconds of frame time a unit's frame may arrive behind later frames of
+  // its joint's units and still be paired in order: the latency paid for
+  // order (0: a frame goes on once its partner's frame at its time came).
   double reorder_window_s = 0.25;
   // The motion filter of each joint's angles (none by default).
   SmoothingOptions smoothing;
@@ -59,9 +60,13 @@ class TrackingService : public dds::ServiceNode {
   dds::Reader<msg::UnitFramePubSubType> in_;
   std::optional<calibration::Calibration> cal_;
   std::unique_ptr<pipeline::TrackingStage> stage_;
-  std::unique_ptr<pipeline::TimeOrderBuffer> order_;
-  // Per unit: its session, and the (time, seq) of its frames on their way to
-  // the stage, so an estimate carries its proximal frame's numbers.
+  // Per joint, its two units' frames in time order: a joint waits for its
+  // own units only.
+  std::vector<std::unique_ptr<pipeline::TimeOrderBuffer>> order_;
+  std::map<std::string, std::vector<size_t>> joints_of_;  // per unit, its joints' indices
+  // Per unit, its session; per joint, the (time, seq) of its proximal
+  // unit's frames on their way to the stage, so an estimate carries its
+  // proximal frame's numbers.
   std::map<std::string, dds::Count> session_;
   std::map<std::string, std::map<double, dds::Count>> in_flight_;
   dds::Counters c_;
