@@ -77,7 +77,7 @@ add_test(NAME KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers
 set_tests_properties(KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers PROPERTIES
   LABELS "integration;known-hang" RESOURCE_LOCK dds TIMEOUT 900
   ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
-magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp LIBS magdot_pipeline)
+magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp pipeline/batch_reader_test.cpp LIBS magdot_pipeline)
 # Its own binary: it replaces the global operator new to count allocations.
 magdot_test(allocation_test SOURCES pipeline/allocation_test.cpp LIBS magdot_pipeline magdot_acquisition)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp body_model/cadence_test.cpp LIBS magdot_body_model)

@@ -3,14 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <optional>
-#include <thread>
 
 #include "common/error.h"
 #include "common/results_csv.h"
+#include "pipeline/batch_reader.h"
 #include "tracking/evaluation.h"
 
 namespace magdot::pipeline {
@@ -201,89 +197,15 @@ PipelineCounts Pipeline::track(FrameSource& source, const EstimateSink& sink,
       if (progress && stage.counts().frames % 2048 == 0) progress(source.progress());
     }
   } else {
-    // Batches of frames, each shared out among the threads joint by joint:
-    // long enough that a batch's fork and join cost little, short enough
-    // that its frames take well under a megabyte. A reader thread reads and
-    // calibrates and weighs the next batch while the joints of this one are
-    // tracked.
-    constexpr size_t kBatch = 2048;
-    struct Batch {
-      std::vector<UnitFrame> frames = std::vector<UnitFrame>(kBatch);
-      std::vector<std::vector<tracking::WeightedReading>> weighted =
-          std::vector<std::vector<tracking::WeightedReading>>(kBatch);
-      size_t size = 0;
-      double progress = 0;
-      bool full = false, last = false;
-    };
-    Batch batches[2];
-    std::mutex m;
-    std::condition_variable changed;
-    std::exception_ptr error;
-    bool stop = false;
-    std::thread reader([&] {
-      try {
-        for (size_t b = 0;; b ^= 1) {
-          Batch& batch = batches[b];
-          {
-            std::unique_lock<std::mutex> lock(m);
-            changed.wait(lock, [&] { return !batch.full || stop; });
-            if (stop) return;
-          }
-          size_t n = 0;
-          for (; n < kBatch && source.next(batch.frames[n]); ++n) {
-            corrector_.apply(batch.frames[n]);
-            if (const Unit* u = rig_.find_unit(batch.frames[n].unit))
-              tracking::weigh_readings(*u, batch.frames[n], batch.weighted[n]);
-          }
-          std::lock_guard<std::mutex> lock(m);
-          batch.size = n;
-          batch.progress = source.progress();
-          batch.last = n < kBatch;
-          batch.full = true;
-          changed.notify_all();
-          if (batch.last) return;
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        error = std::current_exception();
-        changed.notify_all();
-      }
-    });
-    // Whatever happens here, the reader is stopped and joined.
-    struct Join {
-      std::thread& t;
-      std::mutex& m;
-      std::condition_variable& c;
-      bool& stop;
-      ~Join() {
-        {
-          std::lock_guard<std::mutex> lock(m);
-          stop = true;
-        }
-        c.notify_all();
-        t.join();
-      }
-    } join{reader, m, changed, stop};
-    for (size_t b = 0;; b ^= 1) {
-      Batch& batch = batches[b];
-      {
-        std::unique_lock<std::mutex> lock(m);
-        changed.wait(lock, [&] { return batch.full || error; });
-        if (!batch.full) std::rethrow_exception(error);
-      }
-      if (batch.size < kBatch) {
-        batch.frames.resize(batch.size);
-        batch.weighted.resize(batch.size);
-      }
+    // Each batch's joints shared out among the threads while the reader
+    // reads the next.
+    BatchReader reader(source, corrector_, rig_);
+    for (bool last = false; !last;) {
+      const BatchReader::Batch& batch = reader.next();
       stage.feed(batch.frames, batch.weighted, threads_);
       if (progress) progress(batch.progress);
-      const bool last = batch.last;
-      {
-        std::lock_guard<std::mutex> lock(m);
-        batch.full = false;
-        changed.notify_all();
-      }
-      if (last) break;
+      last = batch.last;
+      reader.release();
     }
   }
   stage.finish();
