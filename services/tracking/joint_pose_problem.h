@@ -78,6 +78,13 @@ class JointPoseProblem {
   // At the state itself.
   double linearize(Matrix& H, Vector& grad) const { return evaluate(Vector::Zero(), &H, &grad); }
 
+  // Moved to a solution found elsewhere (the Ceres solve).
+  void set_state(const Pose& pose, const Eigen::Vector3d& g1, const Eigen::Vector3d& g2) {
+    pose_ = pose;
+    g_[0] = g1;
+    g_[1] = g2;
+  }
+
   void step(const Vector& delta) {
     pose_ = moved(delta);
     g_[0] += delta.segment<3>(6);

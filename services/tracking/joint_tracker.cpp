@@ -128,12 +128,9 @@ std::optional<JointTracker::PoseSolve> JointTracker::solve_pose(const std::vecto
   JointPoseProblem problem({&p, &m2, octupole_of(m2)}, {&d, &m1, octupole_of(m1)}, from, g1_0, g2_0);
   PoseSolve out;
   double cost;
+  const StopRules stop{options_.max_iterations, options_.joint_function_tolerance, options_.parameter_tolerance};
   if (options_.frame_solver == FrameSolver::kFixedSize) {
-    LmOptions lm;
-    lm.max_iterations = options_.max_iterations;
-    lm.function_tolerance = options_.joint_function_tolerance;
-    lm.parameter_tolerance = options_.parameter_tolerance;
-    cost = levenberg_marquardt<JointPoseProblem::kParams>(problem, lm, &out.information).cost;
+    cost = levenberg_marquardt<JointPoseProblem::kParams>(problem, lm_options(stop), &out.information).cost;
   } else {
     double w[3] = {0, 0, 0};
     double t[3] = {from.t.x(), from.t.y(), from.t.z()};
@@ -141,14 +138,10 @@ std::optional<JointTracker::PoseSolve> JointTracker::solve_pose(const std::vecto
     ceres::Problem cp;
     cp.AddResidualBlock(new UnitResidual(p, m2, octupole_of(m2), true, from.R), nullptr, w, t, g1);
     cp.AddResidualBlock(new UnitResidual(d, m1, octupole_of(m1), false, from.R), nullptr, w, t, g2);
-    ceres::Solver::Options so = small_problem_options(options_.max_iterations);
-    so.function_tolerance = options_.joint_function_tolerance;
-    so.parameter_tolerance = options_.parameter_tolerance;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &cp, &summary);
-    problem = JointPoseProblem({&p, &m2, octupole_of(m2)}, {&d, &m1, octupole_of(m1)},
-                               {from.R * rot_vec(Eigen::Vector3d(w[0], w[1], w[2])), Eigen::Vector3d(t[0], t[1], t[2])},
-                               Eigen::Vector3d(g1[0], g1[1], g1[2]), Eigen::Vector3d(g2[0], g2[1], g2[2]));
+    ceres::Solve(small_problem_options(stop), &cp, &summary);
+    problem.set_state({from.R * rot_vec(Eigen::Vector3d(w[0], w[1], w[2])), Eigen::Vector3d(t[0], t[1], t[2])},
+                      Eigen::Vector3d(g1[0], g1[1], g1[2]), Eigen::Vector3d(g2[0], g2[1], g2[2]));
     JointPoseProblem::Vector grad;
     cost = problem.linearize(out.information, grad);
   }
@@ -292,11 +285,10 @@ std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(co
   }
   const int params = n + (shared ? 3 : 6);
   if (active < params + 6) return std::nullopt;
-  ceres::Solver::Options so = small_problem_options(options_.max_iterations);
-  so.function_tolerance = 1e-8;
-  so.parameter_tolerance = 1e-8;
   ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
+  ceres::Solve(small_problem_options({options_.max_iterations, options_.joint_function_tolerance,
+                                      options_.parameter_tolerance}),
+               &problem, &summary);
   // The Fisher information of the parameters at the solution, from the
   // residuals' own Jacobians.
   Eigen::MatrixXd info = Eigen::MatrixXd::Zero(params, params);

@@ -183,12 +183,9 @@ MagnetEstimate refine_as(const std::vector<WeightedReading>& readings, const Mag
                   start.background_uT);
   MagnetEstimate e;
   typename Problem::Matrix H;
+  const StopRules stop{o.max_iterations, o.localisation_function_tolerance, o.parameter_tolerance};
   if (solver == FrameSolver::kFixedSize) {
-    LmOptions lm;
-    lm.max_iterations = o.max_iterations;
-    lm.function_tolerance = o.localisation_function_tolerance;
-    lm.parameter_tolerance = o.parameter_tolerance;
-    e.iterations = levenberg_marquardt<Problem::kParams>(problem, lm, &H).iterations;
+    e.iterations = levenberg_marquardt<Problem::kParams>(problem, lm_options(stop), &H).iterations;
   } else {
     double p[3], u[3], g[3];
     Eigen::Map<Eigen::Vector3d>{p} = problem.position();
@@ -199,14 +196,10 @@ MagnetEstimate refine_as(const std::vector<WeightedReading>& readings, const Mag
     ceres::Problem cp(po);
     cp.AddResidualBlock(new MagnetResidual(readings, scale, octupole), nullptr, p, u, g);
     if (kFixedMoment) cp.SetManifold(u, new ceres::SphereManifold<3>());
-    ceres::Solver::Options so = small_problem_options(o.max_iterations);
-    so.function_tolerance = o.localisation_function_tolerance;
-    so.parameter_tolerance = o.parameter_tolerance;
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &cp, &summary);
+    ceres::Solve(small_problem_options(stop), &cp, &summary);
     e.iterations = static_cast<int>(summary.iterations.size());
-    problem = Problem(readings, scale, octupole, Eigen::Map<Eigen::Vector3d>{p}, Eigen::Map<Eigen::Vector3d>{u},
-                      Eigen::Map<Eigen::Vector3d>{g});
+    problem.set_state(Eigen::Map<Eigen::Vector3d>{p}, Eigen::Map<Eigen::Vector3d>{u}, Eigen::Map<Eigen::Vector3d>{g});
     typename Problem::Vector grad;
     problem.linearize(H, grad);
   }

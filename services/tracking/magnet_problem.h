@@ -68,6 +68,15 @@ class MagnetProblem {
   // At the state itself.
   double linearize(Matrix& H, Vector& grad) const { return evaluate(Vector::Zero(), &H, &grad); }
 
+  // Moved to a solution found elsewhere (the Ceres solve); `u` as passed
+  // to the constructor.
+  void set_state(const Eigen::Vector3d& p_mm, const Eigen::Vector3d& u, const Eigen::Vector3d& g) {
+    p_ = p_mm;
+    u_ = u;
+    g_ = g;
+    if constexpr (kFixedMoment) tangent();
+  }
+
   void step(const Vector& delta) {
     p_ += delta.template head<3>();
     g_ += delta.template tail<3>();
