@@ -6,9 +6,9 @@
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
-#include <functional>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace magdot {
@@ -33,11 +33,21 @@ class WorkerPool {
   size_t size() const { return size_; }
 
   // Runs task(worker) for worker = 0 … size() − 1, worker 0 on this thread;
-  // returns when all have returned, rethrowing the first exception.
-  void run(const std::function<void(size_t)>& task) {
+  // returns when all have returned, rethrowing the first exception. The
+  // task is called where it is, never copied (no allocation a run).
+  template <typename Task>
+  void run(Task&& task) {
+    using T = std::remove_reference_t<Task>;
+    run_erased(const_cast<void*>(static_cast<const void*>(&task)),
+               [](void* t, size_t w) { (*static_cast<T*>(t))(w); });
+  }
+
+ private:
+  void run_erased(void* task, void (*call)(void*, size_t)) {
     {
       std::lock_guard<std::mutex> lock(m_);
-      task_ = &task;
+      task_ = task;
+      call_ = call;
       pending_ = size_ - 1;
       error_ = nullptr;
       ++generation_;
@@ -50,10 +60,9 @@ class WorkerPool {
     if (error_) std::rethrow_exception(error_);
   }
 
- private:
   void run_one(size_t w) {
     try {
-      (*task_)(w);
+      call_(task_, w);
     } catch (...) {
       std::lock_guard<std::mutex> lock(m_);
       if (!error_) error_ = std::current_exception();
@@ -79,7 +88,8 @@ class WorkerPool {
   std::vector<std::thread> threads_;
   std::mutex m_;
   std::condition_variable start_, done_;
-  const std::function<void(size_t)>* task_ = nullptr;
+  void* task_ = nullptr;
+  void (*call_)(void*, size_t) = nullptr;
   size_t pending_ = 0, generation_ = 0;
   std::exception_ptr error_;
   bool stop_ = false;

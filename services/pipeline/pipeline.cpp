@@ -18,8 +18,9 @@ TrackingStage::TrackingStage(const Rig& rig, const calibration::Calibration* cal
   if (cal) skin_ = cal->joints;
   joints_.reserve(rig_.joints.size());  // the smoothers' sinks hold their track's address
   for (const auto& j : rig_.joints) {
-    joints_.push_back({&j, std::make_unique<tracking::JointTracker>(rig_, j, method, options), nullptr, {}, {}});
-    JointTrack& js = joints_.back();
+    JointTrack& js = joints_.emplace_back();
+    js.joint = &j;
+    js.tracker = std::make_unique<tracking::JointTracker>(rig_, j, method, options);
     if (smoothing.mode != tracking::Smoothing::kNone)
       js.smoother = std::make_unique<tracking::JointSmoother>(
           j.dof, smoothing, [this, &js](double t, const tracking::JointEstimate& e) { emit(js, t, e); });
@@ -135,7 +136,10 @@ void TrackingStage::feed(size_t joint, const UnitFrame& f, bool count) {
 void TrackingStage::feed(const std::vector<UnitFrame>& frames, const std::vector<std::vector<tracking::WeightedReading>>& weighted,
                          size_t threads) {
   if (threads <= 1 || joints_.size() <= 1 || pair_sink_) {
-    for (const auto& f : frames) feed(f);
+    for (size_t i = 0; i < frames.size(); ++i) {
+      ++frames_;
+      for (auto& js : joints_) feed(js, frames[i], weighted[i]);
+    }
     return;
   }
   if (!pool_ || pool_->size() != threads) pool_ = std::make_unique<WorkerPool>(threads);

@@ -80,7 +80,7 @@ class TrackingStage {
     tracking::JointEstimate e;
   };
   struct JointTrack {
-    const Joint* joint;
+    const Joint* joint = nullptr;
     std::unique_ptr<tracking::JointTracker> tracker;
     std::unique_ptr<tracking::JointSmoother> smoother;  // with smoothing only
     Prepared pending, last_distal, incoming;
