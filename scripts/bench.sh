@@ -55,17 +55,19 @@ check "live body at 200 Hz: frame to angle, p99 (issue 16)" "$(value live_bench 
 check "live body at 200 Hz: frame to skeleton, p99 (issue 16)" "$(value live_bench $live frame_to_skeleton_p99_us)" "<=" 5000 us
 check "live body at 200 Hz: all services' CPU (issue 16)" "$(value live_bench $live cpu_all_services_pct)" "<=" 25 "% of a core"
 echo "==> recorded (no target)"
+g() { printf '%.4g' "$1"; }
 for hop in calibration tracking body_model delivery; do
-  printf '  %-58s %12.4g %s\n' "live body, hop $hop: p50 / p99 / max" "$(value live_bench $live hop_${hop}_p50_us)" \
-    "/ $(value live_bench $live hop_${hop}_p99_us) / $(value live_bench $live hop_${hop}_max_us) us"
+  printf '  %-58s %s / %s / %s us\n' "live body, hop $hop: p50 / p99 / max" "$(g "$(value live_bench $live hop_${hop}_p50_us)")" \
+    "$(g "$(value live_bench $live hop_${hop}_p99_us)")" "$(g "$(value live_bench $live hop_${hop}_max_us)")"
 done
 for s in acquisition calibration tracking body_model; do
   printf '  %-58s %12.4g %s\n' "live body, CPU of $s" "$(value live_bench $live cpu_${s}_pct)" "% of a core"
 done
 for speed in 5 10 20 40; do
   e=BM_LiveElbow/$speed/iterations:1/real_time
-  printf '  %-58s %12.4g %s\n' "live elbow at $((200 * speed)) Hz: frame to angle p50 / p99" \
-    "$(value live_bench $e frame_to_angle_p50_us)" "/ $(value live_bench $e frame_to_angle_p99_us) us, services' CPU $(value live_bench $e cpu_all_services_pct) %"
+  printf '  %-58s %s / %s us, services %s %% of a core\n' "live elbow at $((200 * speed)) Hz: frame to angle p50 / p99" \
+    "$(g "$(value live_bench $e frame_to_angle_p50_us)")" "$(g "$(value live_bench $e frame_to_angle_p99_us)")" \
+    "$(g "$(value live_bench $e cpu_all_services_pct)")"
 done
 for mode in 0:open 1:secured; do
   printf '  %-58s %12.4g %s\n' "DDS unit-frame stream between participants, ${mode#*:}" \
