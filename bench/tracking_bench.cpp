@@ -100,11 +100,23 @@ void BM_JointSolveWarm(benchmark::State& state) {
     return r;
   };
   const auto p = readings(u1, u2, rel), d = readings(u2, u1, rel.inverse());
-  magdot::tracking::JointTracker tracker(rig, j, magdot::tracking::Method::kJoint);
+  magdot::tracking::LocalizerOptions o;
+  // 0: the free solve; 1, 2: the constrained solve (--model joint) of the
+  // elbow's hinge (about z of S1 through the pose's translation), on the
+  // fixed-size Levenberg–Marquardt (1) and on Ceres (2).
+  o.frame_solver = state.range(0) == 2 ? magdot::tracking::FrameSolver::kCeres : magdot::tracking::FrameSolver::kFixedSize;
+  magdot::tracking::JointTracker tracker(rig, j, magdot::tracking::Method::kJoint, o);
+  if (state.range(0) > 0) {
+    magdot::JointKinematics k;
+    k.axis_s1 = Eigen::Vector3d::UnitZ();
+    k.zero_R = magdot::rot_z(180.0);
+    k.centre_s1_mm = rel.t;
+    tracker.set_kinematics(k);
+  }
   tracker.update(p, d);  // the global start, outside the timing
   for (auto _ : state) benchmark::DoNotOptimize(tracker.update(p, d));
 }
-BENCHMARK(BM_JointSolveWarm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_JointSolveWarm)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 // The knee through three minutes of gait at 100 Hz (36,000 unit frames): a
 // session long enough that the first frame's global start does not count.

@@ -39,13 +39,14 @@ check() {  # check LABEL VALUE OP LIMIT UNIT
     status=1
   fi
 }
+g() { printf '%.4g' "$1"; }
 echo "==> targets"
 check "body, 10 min at 100 Hz (issue 3)" "$(value simulator_bench BM_SimulateBodyWalk10min100Hz/iterations:1/real_time real_time)" "<=" 30 s
 check "crlb over the elbow sweep (issue 3)" "$(value simulator_bench BM_CrlbElbowSweep real_time)" "<=" 5000 ms
 check "warm-started localisation, median over frames (issue 4)" "$(value tracking_bench BM_WarmStartedLocalisation/0/repeats:5_median per_frame_median_us)" "<=" 30 us
 check "replay throughput (issue 4)" "$(value tracking_bench BM_ReplayKneeGait/iterations:3 unit_frames_per_s)" ">=" 20000 "unit frames/s"
 check "warm-started localisation, median over frames (issue 16)" "$(value tracking_bench BM_WarmStartedLocalisation/0/repeats:5_median per_frame_median_us)" "<=" 8 us
-check "warm joint solve, one frame pair (issue 16)" "$(value tracking_bench BM_JointSolveWarm real_time)" "<=" 6 us
+check "warm joint solve, one frame pair (issue 16)" "$(value tracking_bench BM_JointSolveWarm/0 real_time)" "<=" 6 us
 check "replay throughput on one core (issue 16)" "$(value tracking_bench BM_ReplayKneeGait/iterations:3 unit_frames_per_s)" ">=" 100000 "unit frames/s"
 one=$(value tracking_threads_bench BM_ReplayBodyWalk/1/iterations:3/real_time unit_frames_per_s)
 two=$(value tracking_threads_bench BM_ReplayBodyWalk/2/iterations:3/real_time unit_frames_per_s)
@@ -55,7 +56,8 @@ check "live body at 200 Hz: frame to angle, p99 (issue 16)" "$(value live_bench 
 check "live body at 200 Hz: frame to skeleton, p99 (issue 16)" "$(value live_bench $live frame_to_skeleton_p99_us)" "<=" 5000 us
 check "live body at 200 Hz: all services' CPU (issue 16)" "$(value live_bench $live cpu_all_services_pct)" "<=" 25 "% of a core"
 echo "==> recorded (no target)"
-g() { printf '%.4g' "$1"; }
+printf '  %-58s %12.4g %s\n' "warm constrained solve (--model joint), one frame pair" \
+  "$(value tracking_bench BM_JointSolveWarm/1 real_time)" "us (on Ceres: $(g "$(value tracking_bench BM_JointSolveWarm/2 real_time)") us)"
 for hop in calibration tracking body_model delivery; do
   printf '  %-58s %s / %s / %s us\n' "live body, hop $hop: p50 / p99 / max" "$(g "$(value live_bench $live hop_${hop}_p50_us)")" \
     "$(g "$(value live_bench $live hop_${hop}_p99_us)")" "$(g "$(value live_bench $live hop_${hop}_max_us)")"

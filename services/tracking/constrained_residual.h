@@ -28,12 +28,14 @@ struct BackgroundModel {
   Eigen::Vector3d reference_uT = Eigen::Vector3d::Zero();  // shared: this unit's background at its bias recording
 };
 
+// A 3 × n derivative by the model's parameters (n ≤ 3: never on the heap).
+using ParameterJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3>;
+
 // The pose of S2 in S1 for the model's parameters `q` (hinge: the angle in
 // rad; ball: ω, rad), and its derivatives: d_rotation the right increment of
 // R12 per parameter, d_translation that of t12 (mm per rad).
 inline Pose constrained_pose(const JointKinematics& k, const Eigen::Matrix3d& R0, const double* q,
-                             Eigen::Matrix<double, 3, Eigen::Dynamic>* d_rotation = nullptr,
-                             Eigen::Matrix<double, 3, Eigen::Dynamic>* d_translation = nullptr) {
+                             ParameterJacobian* d_rotation = nullptr, ParameterJacobian* d_translation = nullptr) {
   if (k.dof == 1) {
     const Pose p = k.hinge_pose(q[0]);
     if (d_rotation) *d_rotation = p.R.transpose() * k.axis_s1;                // R(θ+δ) = R exp(δ [Rᵀa]×)
@@ -52,6 +54,42 @@ inline Pose constrained_pose(const JointKinematics& k, const Eigen::Matrix3d& R0
 
 inline int constrained_parameters(const JointKinematics& k) { return k.dof == 1 ? 1 : 3; }
 
+// One unit's background under the model, with its derivatives by the field
+// and by R12's right increment.
+struct SideBackground {
+  Eigen::Vector3d g;
+  Eigen::Matrix3d by_field = Eigen::Matrix3d::Identity(), by_rotation = Eigen::Matrix3d::Zero();
+};
+inline SideBackground side_background(const BackgroundModel& b, bool on_proximal, const Pose& pose,
+                                      const Eigen::Vector3d& field) {
+  SideBackground s{field};
+  if (!b.shared) return s;
+  if (on_proximal) {
+    s.g = field - b.reference_uT;
+  } else {
+    const Eigen::Vector3d seen = pose.R.transpose() * field;  // (R exp(δ))ᵀ E = RᵀE + [RᵀE]× δ
+    s.g = seen - b.reference_uT;
+    s.by_field = pose.R.transpose();
+    s.by_rotation = skew(seen);
+  }
+  return s;
+}
+
+// One reading's weighted residual under the model, and (with `by_q`) its
+// derivatives by the model's parameters (through the pose's, `dR`, `dt`:
+// constrained_pose) and by the field.
+inline Eigen::Vector3d constrained_reading_residual(const PlacedMagnet& partner, const WeightedReading& r,
+                                                    const SideBackground& bg, const ParameterJacobian& dR,
+                                                    const ParameterJacobian& dt, ParameterJacobian* by_q,
+                                                    Eigen::Matrix3d* by_field) {
+  Eigen::Matrix3d Jr, Jt;
+  const Eigen::Vector3d b = placed_field(partner, r.sensor_mm, by_q ? &Jr : nullptr, by_q ? &Jt : nullptr);
+  const auto W = r.inv_sigma.asDiagonal();
+  if (by_q) *by_q = W * ((Jr + bg.by_rotation) * dR + Jt * dt);
+  if (by_field) *by_field = W * bg.by_field;
+  return (b + bg.g - r.b_uT).cwiseProduct(r.inv_sigma);
+}
+
 // Parameters: the joint's (constrained_parameters: 1 or 3) and the field (3,
 // µT: the unit's background, or E). `readings`, `partner` and `model` must
 // outlive the residual.
@@ -68,33 +106,17 @@ class ConstrainedUnitResidual : public ceres::CostFunction {
 
   bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
     const int n = constrained_parameters(model_);
-    Eigen::Matrix<double, 3, Eigen::Dynamic> dR(3, n), dt(3, n);
-    const Pose pose = constrained_pose(model_, R0_, x[0], jac ? &dR : nullptr, jac ? &dt : nullptr);
-    const Eigen::Map<const Eigen::Vector3d> field(x[1]);
-    // This unit's background, and its derivatives by the field and by the rotation.
-    Eigen::Vector3d g = field;
-    Eigen::Matrix3d dg_field = Eigen::Matrix3d::Identity(), dg_rotation = Eigen::Matrix3d::Zero();
-    if (background_.shared) {
-      if (on_proximal_) {
-        g = field - background_.reference_uT;
-      } else {
-        const Eigen::Vector3d seen = pose.R.transpose() * field;  // (R exp(δ))ᵀ E = RᵀE + [RᵀE]× δ
-        g = seen - background_.reference_uT;
-        dg_field = pose.R.transpose();
-        dg_rotation = skew(seen);
-      }
-    }
-    using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    Eigen::Matrix3d Jr, Jt;
+    const bool by_q = jac && jac[0];
+    ParameterJacobian dR(3, n), dt(3, n), jq(3, n);
+    const Pose pose = constrained_pose(model_, R0_, x[0], by_q ? &dR : nullptr, by_q ? &dt : nullptr);
+    const SideBackground bg = side_background(background_, on_proximal_, pose, Eigen::Map<const Eigen::Vector3d>(x[1]));
+    const PlacedMagnet placed = place_partner(partner_, octupole_, on_proximal_, pose);
+    Eigen::Matrix3d jf;
     for (size_t i = 0; i < readings_.size(); ++i) {
-      const WeightedReading& r = readings_[i];
-      const Eigen::Vector3d b = joint_model_field(partner_, octupole_, on_proximal_, pose, r.sensor_mm,
-                                                  jac ? &Jr : nullptr, jac ? &Jt : nullptr);
-      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} = (b + g - r.b_uT).cwiseProduct(r.inv_sigma);
-      if (!jac) continue;
-      const auto W = r.inv_sigma.asDiagonal();
-      if (jac[0]) Eigen::Map<RowMajor>(jac[0] + 3 * n * i, 3, n) = W * ((Jr + dg_rotation) * dR + Jt * dt);
-      if (jac[1]) Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>{jac[1] + 9 * i} = W * dg_field;
+      Eigen::Map<Eigen::Vector3d>{residuals + 3 * i} = constrained_reading_residual(
+          placed, readings_[i], bg, dR, dt, by_q ? &jq : nullptr, jac && jac[1] ? &jf : nullptr);
+      if (by_q) Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>>(jac[0] + 3 * n * i, 3, n) = jq;
+      if (jac && jac[1]) Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>{jac[1] + 9 * i} = jf;
     }
     return true;
   }

@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "tracking/constrained_pose_problem.h"
 #include "tracking/constrained_residual.h"
 #include "tracking/joint_model.h"
 #include "tracking/joint_pose_problem.h"
@@ -248,6 +249,30 @@ Eigen::Vector3d JointTracker::refit_background(const std::vector<WeightedReading
   return num.cwiseQuotient(den.cwiseMax(1e-300));
 }
 
+namespace {
+
+// The constrained solve on the fixed-size Levenberg–Marquardt, from and
+// back into the state q, x1, x2 (x2 unused with a shared field): its cost at
+// the solution, and the parameters' information there.
+template <int kJoint, bool kShared>
+double solve_fixed(const ConstrainedSide (&sides)[2], const JointKinematics& k, const Eigen::Matrix3d& R0,
+                   const StopRules& stop, double* q, double* x1, double* x2, Eigen::MatrixXd& info) {
+  using Problem = ConstrainedPoseProblem<kJoint, kShared>;
+  Problem problem(sides[0], sides[1], k, R0, Eigen::Map<typename Problem::Joint>(q), Eigen::Map<Eigen::Vector3d>(x1),
+                  Eigen::Map<Eigen::Vector3d>(x2));
+  typename Problem::Matrix H;
+  const double cost = levenberg_marquardt<Problem::kParams>(problem, lm_options(stop), &H).cost;
+  Eigen::Map<typename Problem::Joint> q_out(q);
+  Eigen::Map<Eigen::Vector3d> f1_out(x1), f2_out(x2);
+  q_out = problem.joint();
+  f1_out = problem.field(0);
+  if (!kShared) f2_out = problem.field(1);
+  info = H;
+  return cost;
+}
+
+}  // namespace
+
 std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(const std::vector<WeightedReading>& p,
                                                                               const std::vector<WeightedReading>& d,
                                                                               const Pose& start,
@@ -267,42 +292,60 @@ std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(co
   Eigen::Vector3d f1 = g1_0, f2 = g2_0;
   if (shared) f1 = g1_0 + reference_->first;  // E: the field in S1
   double x1[3] = {f1.x(), f1.y(), f1.z()}, x2[3] = {f2.x(), f2.y(), f2.z()};
-  std::vector<std::unique_ptr<ConstrainedUnitResidual>> blocks;  // outlive the problem, which does not own them
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
+  ConstrainedSide sides[2];
   int active = 0;
   for (const auto* side : {&p, &d}) {
     const bool prox = side == &p;
     active += active_axes(*side);
     const Magnet& partner = partner_of(prox);
-    const double octupole = octupole_of(partner);
     BackgroundModel bg;
     bg.shared = shared;
     if (shared) bg.reference_uT = prox ? reference_->first : reference_->second;
-    blocks.push_back(std::make_unique<ConstrainedUnitResidual>(*side, partner, octupole, prox, k, R0, bg));
-    problem.AddResidualBlock(blocks.back().get(), nullptr, q, shared || prox ? x1 : x2);
+    sides[prox ? 0 : 1] = {side, &partner, octupole_of(partner), bg};
   }
   const int params = n + (shared ? 3 : 6);
   if (active < params + 6) return std::nullopt;
-  ceres::Solver::Summary summary;
-  ceres::Solve(small_problem_options({options_.max_iterations, options_.joint_function_tolerance,
-                                      options_.parameter_tolerance}),
-               &problem, &summary);
+  const StopRules stop{options_.max_iterations, options_.joint_function_tolerance, options_.parameter_tolerance};
   // The Fisher information of the parameters at the solution, from the
-  // residuals' own Jacobians.
-  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(params, params);
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    const int rows = blocks[b]->num_residuals();
-    std::vector<double> res(rows), jq(rows * n), jf(rows * 3);
-    double* jac[2] = {jq.data(), jf.data()};
-    const double* x[2] = {q, shared || b == 0 ? x1 : x2};
-    blocks[b]->Evaluate(x, res.data(), jac);
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, params);
-    J.leftCols(n) = Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jq.data(), rows, n);
-    J.middleCols(shared || b == 0 ? n : n + 3, 3) =
-        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jf.data(), rows, 3);
-    info += J.transpose() * J;
+  // residuals' own Jacobians: the fixed-size solve's last linearisation, or
+  // evaluated once more after Ceres'.
+  Eigen::MatrixXd info;
+  double cost;
+  if (options_.frame_solver == FrameSolver::kFixedSize) {
+    if (n == 1)
+      cost = shared ? solve_fixed<1, true>(sides, k, R0, stop, q, x1, x2, info)
+                    : solve_fixed<1, false>(sides, k, R0, stop, q, x1, x2, info);
+    else
+      cost = shared ? solve_fixed<3, true>(sides, k, R0, stop, q, x1, x2, info)
+                    : solve_fixed<3, false>(sides, k, R0, stop, q, x1, x2, info);
+  } else {
+    std::vector<std::unique_ptr<ConstrainedUnitResidual>> blocks;  // outlive the problem, which does not own them
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    for (int s = 0; s < 2; ++s) {
+      blocks.push_back(std::make_unique<ConstrainedUnitResidual>(*sides[s].readings, *sides[s].partner,
+                                                                 sides[s].octupole_mm2, s == 0, k, R0,
+                                                                 sides[s].background));
+      problem.AddResidualBlock(blocks.back().get(), nullptr, q, shared || s == 0 ? x1 : x2);
+    }
+    ceres::Solver::Summary summary;
+    ceres::Solve(small_problem_options(stop), &problem, &summary);
+    cost = summary.final_cost;
+    info = Eigen::MatrixXd::Zero(params, params);
+    for (size_t b = 0; b < blocks.size(); ++b) {
+      const int rows = blocks[b]->num_residuals();
+      std::vector<double> res(rows), jq(rows * n), jf(rows * 3);
+      double* jac[2] = {jq.data(), jf.data()};
+      const double* x[2] = {q, shared || b == 0 ? x1 : x2};
+      blocks[b]->Evaluate(x, res.data(), jac);
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, params);
+      J.leftCols(n) =
+          Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jq.data(), rows, n);
+      J.middleCols(shared || b == 0 ? n : n + 3, 3) =
+          Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(jf.data(), rows, 3);
+      info += J.transpose() * J;
+    }
   }
   ConstrainedSolve out;
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(info);
@@ -319,7 +362,7 @@ std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(co
     out.g2 = Eigen::Vector3d(x2[0], x2[1], x2[2]);
   }
   out.dof = active - params;
-  out.chi2_per_dof = out.dof > 0 ? 2.0 * summary.final_cost / out.dof : 0.0;
+  out.chi2_per_dof = out.dof > 0 ? 2.0 * cost / out.dof : 0.0;
   return out;
 }
 

@@ -34,7 +34,8 @@ enum class Moment { kFixed, kFree };
 // rig's cylinder added.
 enum class FieldModel { kDipole, kOctupole };
 
-// The solver of the warm per-frame solves: the fixed-size Levenberg–Marquardt
+// The solver of the warm per-frame solves (the localisation, the free joint
+// solve, the constrained one): the fixed-size Levenberg–Marquardt
 // (levenberg_marquardt.h), or Ceres' (the same steps, with Ceres' per-solve
 // set-up). The global start and calibration always use Ceres.
 enum class FrameSolver { kFixedSize, kCeres };
@@ -45,8 +46,8 @@ struct LocalizerOptions {
   double lost_chi2_per_dof = 4.0;  // beyond this the track is lost: start globally
   int max_iterations = 30;
   FrameSolver frame_solver = FrameSolver::kFixedSize;
-  // Stopping rules of the localiser's refinement and of the joint solve
-  // (relative fall of the cost, relative step); warm starts are within a
+  // Stopping rules of the localiser's refinement and of the joint solves,
+  // free and constrained (relative fall of the cost, relative step); warm starts are within a
   // frame's motion, and tighter tolerances only spend time.
   double localisation_function_tolerance = 1e-6;
   double joint_function_tolerance = 1e-8;

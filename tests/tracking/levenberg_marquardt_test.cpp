@@ -1,6 +1,8 @@
 // The fixed-size Levenberg–Marquardt of the per-frame solves against Ceres:
 // on the same noisy frames of the elbow rig, warm-started frame after frame,
-// both reach the same estimates to 1e-9; the fixed-size problems' gradients
+// both reach the same estimates to 1e-9 (the free joint solve, the
+// localisation, and the constrained solve of a hinge or ball joint with its
+// own backgrounds or one shared field); the fixed-size problems' gradients
 // are their costs' derivatives; and the σ the tracker takes from the solve's
 // own information is the bound recomputed at the estimate.
 #include "tracking/levenberg_marquardt.h"
@@ -13,6 +15,7 @@
 #include "common/physics/multipole_field.h"
 #include "common/sensor_model.h"
 #include "support/test_support.h"
+#include "tracking/constrained_pose_problem.h"
 #include "tracking/crlb.h"
 #include "tracking/joint_model.h"
 #include "tracking/joint_pose_problem.h"
@@ -146,8 +149,85 @@ TEST(LevenbergMarquardt, TheLocalisationReachesCeresEstimatesWithTheMomentFixedO
       EXPECT_LT(worst_mm, limit) << what;
       EXPECT_LT(worst_dir, limit) << what;
       EXPECT_LT(worst_moment, limit) << what;
-      if (noise == 0) EXPECT_LT(worst_truth_mm, 1e-9) << what << ": the fixed-size solve misses the truth";
+      if (noise == 0) {
+        EXPECT_LT(worst_truth_mm, 1e-9) << what << ": the fixed-size solve misses the truth";
+      }
     }
+}
+
+// The kinematics the sweep follows: the elbow's hinge about z of S1
+// (sweep_pose: R12 = Rz(a) Rz(180°), t12 fixed), or a ball joint at the same
+// centre, whose frames wobble about x as they sweep.
+JointKinematics sweep_kinematics(int dof) {
+  JointKinematics k;
+  k.dof = dof;
+  k.axis_s1 = Eigen::Vector3d::UnitZ();
+  k.zero_R = rot_z(180.0);
+  k.centre_s1_mm = sweep_pose(0, 1).t;
+  return k;
+}
+// Frames under the joint model: each unit's own background, or one field E
+// in S1 that unit 2 sees turned (its bias references zero).
+std::vector<FramePair> model_sweep(const Rig& rig, int dof, bool shared, double noise, int frames, unsigned seed) {
+  std::mt19937 rng(seed);
+  const Eigen::Vector3d E(12, -30, 25);
+  std::vector<FramePair> out;
+  for (int i = 0; i < frames; ++i) {
+    Pose rel = sweep_pose(i, frames);
+    if (dof == 2) rel.R = rel.R * rot_x(8.0 * std::sin(0.3 * i));
+    FramePair f = frame_at(rig, rel, rng, noise, !shared);
+    if (shared) {
+      for (auto& r : f.proximal) r.b_uT += E;
+      for (auto& r : f.distal) r.b_uT += rel.R.transpose() * E;
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+TEST(LevenbergMarquardt, TheConstrainedSolveReachesCeresEstimatesFrameAfterFrame) {
+  const Rig rig = load_rig(test::source_path("config/rigs/elbow.yaml"));
+  for (const int dof : {1, 2})
+    for (const bool shared : {false, true})
+      for (const double noise : {0.0, 1.0}) {
+        const std::string what = std::string(dof == 1 ? "hinge" : "ball joint") +
+                                 (shared ? ", one shared field" : ", own backgrounds") + ", noise " +
+                                 std::to_string(noise);
+        // The elbow's units, as a ball joint's where the frames wobble.
+        Joint joint = rig.joints[0];
+        if (dof == 2) {
+          joint.dof = 2;
+          joint.limb_axis_in_distal = Eigen::Vector3d::UnitY();
+        }
+        JointTracker fixed(rig, joint, Method::kJoint, tight(FrameSolver::kFixedSize));
+        JointTracker ceres(rig, joint, Method::kJoint, tight(FrameSolver::kCeres));
+        for (JointTracker* t : {&fixed, &ceres}) {
+          t->set_kinematics(sweep_kinematics(dof));
+          if (shared) t->set_background_reference(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+        }
+        int compared = 0, restarted = 0;
+        double worst_rad = 0, worst_mm = 0, worst_sigma = 0, worst_chi2 = 0;
+        for (const auto& f : model_sweep(rig, dof, shared, noise, 40, 5)) {
+          const auto a = fixed.update(f.proximal, f.distal);
+          const auto b = ceres.update(f.proximal, f.distal);
+          ASSERT_TRUE(a && b) << what;
+          EXPECT_EQ(a->quality, b->quality) << what;
+          if (compared > 0) restarted += (a->quality & kQualityRestarted) != 0;  // the first frame starts afresh
+          worst_rad = std::max(worst_rad, rotation_between_rad(a->s2_in_s1.R, b->s2_in_s1.R));
+          worst_mm = std::max(worst_mm, (a->s2_in_s1.t - b->s2_in_s1.t).norm());
+          worst_sigma = std::max(worst_sigma, std::abs(a->sigma.sigma_theta_deg / b->sigma.sigma_theta_deg - 1.0));
+          worst_chi2 = std::max(worst_chi2, std::abs(a->chi2_per_dof - b->chi2_per_dof));
+          ++compared;
+        }
+        std::printf("%s: rotation %.3g rad, translation %.3g mm, sigma %.3g (relative), chi2/dof %.3g apart\n",
+                    what.c_str(), worst_rad, worst_mm, worst_sigma, worst_chi2);
+        EXPECT_EQ(compared, 40) << what;
+        EXPECT_EQ(restarted, 0) << what << ": the track was lost";
+        EXPECT_LT(worst_rad, agreement(noise)) << what;
+        EXPECT_LT(worst_mm, agreement(noise)) << what;
+        EXPECT_LT(worst_sigma, agreement(noise)) << what;
+        EXPECT_LT(worst_chi2, noise == 0 ? 1e-9 : 1e-7) << what;
+      }
 }
 
 // Each parameter's gradient entry against the central difference of the
@@ -180,6 +260,28 @@ TEST(LevenbergMarquardt, TheProblemsGradientsAreTheirCostsDerivatives) {
   const Eigen::Vector3d p(-20, 40, 5), u = Eigen::Vector3d(0.3, 0.9, 0.2).normalized(), g(10, -25, 20);
   EXPECT_LT((worst_gradient_error<8>(MagnetProblem<true>(f.proximal, m2.moment_Am2, 0.0, p, u, g))), 1e-5);
   EXPECT_LT((worst_gradient_error<9>(MagnetProblem<false>(f.proximal, 1.0, m2.octupole_mm2(), p, 0.1 * u, g))), 1e-5);
+  // The constrained solve's, for a hinge and a ball joint, own backgrounds or
+  // one shared field; away from the frame's pose.
+  BackgroundModel own, shared;
+  shared.shared = true;
+  shared.reference_uT = Eigen::Vector3d(1, -2, 3);
+  const Eigen::Vector3d f1(5, -20, 30), f2(0, 15, 30);
+  const Eigen::Matrix3d R0 = rot_z(195.0) * rot_x(4.0);
+  const Eigen::Matrix<double, 1, 1> angle(0.4);
+  const Eigen::Vector3d w(0.05, -0.08, 0.1);
+  for (const BackgroundModel* bg : {&own, &shared}) {
+    const ConstrainedSide p1{&f.proximal, &m2, m2.octupole_mm2(), *bg}, d1{&f.distal, &m1, 0.0, *bg};
+    const double hinge = bg->shared ? worst_gradient_error<4>(ConstrainedPoseProblem<1, true>(
+                                          p1, d1, sweep_kinematics(1), R0, angle, f1, f2))
+                                    : worst_gradient_error<7>(ConstrainedPoseProblem<1, false>(
+                                          p1, d1, sweep_kinematics(1), R0, angle, f1, f2));
+    const double ball = bg->shared ? worst_gradient_error<6>(ConstrainedPoseProblem<3, true>(
+                                         p1, d1, sweep_kinematics(2), R0, w, f1, f2))
+                                   : worst_gradient_error<9>(ConstrainedPoseProblem<3, false>(
+                                         p1, d1, sweep_kinematics(2), R0, w, f1, f2));
+    EXPECT_LT(hinge, 1e-5) << (bg->shared ? "shared" : "own");
+    EXPECT_LT(ball, 1e-5) << (bg->shared ? "shared" : "own");
+  }
   // A step's linearisation, taken with its cost, is the one at the new state.
   auto same_after_step = [](auto problem, const auto& delta) {
     using P = decltype(problem);
@@ -196,6 +298,13 @@ TEST(LevenbergMarquardt, TheProblemsGradientsAreTheirCostsDerivatives) {
   JointPoseProblem::Vector d12;
   d12 << 0.01, -0.02, 0.005, 0.4, -0.3, 0.2, 1, 2, 3, -1, -2, -3;
   EXPECT_LT(same_after_step(joint, d12), 1e-12);
+  Eigen::Matrix<double, 9, 1> d9;
+  d9 << 0.01, -0.02, 0.005, 1, 2, 3, -1, -2, -3;
+  EXPECT_LT(same_after_step(ConstrainedPoseProblem<3, false>({&f.proximal, &m2, m2.octupole_mm2(), own},
+                                                             {&f.distal, &m1, 0.0, own}, sweep_kinematics(2), R0, w,
+                                                             f1, f2),
+                            d9),
+            1e-12);
   // And the check can fail: a gradient off by 1 % is seen.
   struct Spoiled {
     const JointPoseProblem& p;

@@ -162,7 +162,9 @@ TEST(MotionFilter, ALaggedRowWaitsForTheFramesAfterIt) {
   double now = 0;
   bool finishing = false;  // finish() emits the rest at once
   JointSmoother f(1, mode(Smoothing::kLag, kQ, 0.1), [&](double t, const JointEstimate&) {
-    if (!finishing) EXPECT_LE(t, now - 0.1 + 1e-12);
+    if (!finishing) {
+      EXPECT_LE(t, now - 0.1 + 1e-12);
+    }
     emitted_at.push_back(now);
   });
   for (int k = 0; k < 100; ++k) {
