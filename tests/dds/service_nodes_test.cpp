@@ -169,23 +169,45 @@ std::vector<UnitFrame> elbow_frames(double seconds) {
                                            "\nmotions: {elbow: [{sweep: {from_deg: 10, to_deg: 100, period_s: 4}}]}\n");
 }
 
+// A tracking service of `rig`, and a peer that gives it the rig's
+// calibration document (none: uncorrected frames) and writes it calibrated
+// frames.
+struct FedTracking {
+  FedTracking(const Rig& rig, double reorder_window_s)
+      : rig(rig),
+        service(rig, options(reorder_window_s), test_domain()),
+        peer("test-peer", test_domain()),
+        doc_out(peer, dds::kCalibrationTopic, dds::Durability::kLatched),
+        out(peer, dds::kCalibratedTopic) {}
+  // Whether the service took the document and the peer's frames reach it.
+  bool started() {
+    msg::CalibrationDoc doc;
+    doc.rig(dds::rig_name(rig));
+    return doc_out.write(doc) && step_until(service, [&] { return service.calibrated(); }) &&
+           out.wait_for_readers(1, milliseconds(20000));
+  }
+  static tracking::TrackingServiceOptions options(double reorder_window_s) {
+    tracking::TrackingServiceOptions o;
+    o.reorder_window_s = reorder_window_s;
+    return o;
+  }
+  const Rig& rig;
+  tracking::TrackingService service;
+  dds::Node peer;
+  dds::Writer<msg::CalibrationDocPubSubType> doc_out;
+  dds::Writer<msg::UnitFramePubSubType> out;
+};
+
 // A joint waits for its own units' frames only: with one unit of the body
 // gone quiet, the other joints' angles keep coming while the frames do
 // (with one time order for all units, they waited for the quiet unit until
 // thousands of frames were held).
 TEST(TrackingService, AQuietUnitHoldsUpItsOwnJointOnly) {
   const Rig rig = load_rig(test::source_path("config/rigs/body.yaml"));
-  tracking::TrackingServiceOptions o;
-  o.reorder_window_s = 0;
-  tracking::TrackingService service(rig, o, test_domain());
-  dds::Node peer("test-peer", test_domain());
-  dds::Writer<msg::CalibrationDocPubSubType> doc_out(peer, dds::kCalibrationTopic, dds::Durability::kLatched);
-  dds::Writer<msg::UnitFramePubSubType> out(peer, dds::kCalibratedTopic);
-  msg::CalibrationDoc doc;
-  doc.rig(dds::rig_name(rig));
-  ASSERT_TRUE(doc_out.write(doc));
-  ASSERT_TRUE(step_until(service, [&] { return service.calibrated(); }));
-  ASSERT_TRUE(out.wait_for_readers(1, milliseconds(20000)));
+  FedTracking t(rig, 0.0);
+  ASSERT_TRUE(t.started());
+  tracking::TrackingService& service = t.service;
+  dds::Writer<msg::UnitFramePubSubType>& out = t.out;
 
   // Two seconds at 50 Hz; the last joint's distal unit stops after 0.2 s.
   const std::vector<UnitFrame> frames = simulated_frames(
@@ -214,18 +236,11 @@ TEST(TrackingService, AQuietUnitHoldsUpItsOwnJointOnly) {
 // pass, and the old session's account is closed, not mixed in.
 TEST(TrackingService, TakesANewSessionAtOnce) {
   const Rig& rig = elbow_rig();
-  tracking::TrackingServiceOptions o;
-  o.reorder_window_s = 0.1;
-  tracking::TrackingService service(rig, o, test_domain());
-  dds::Node peer("test-peer", test_domain());
-  dds::Writer<msg::CalibrationDocPubSubType> doc_out(peer, dds::kCalibrationTopic, dds::Durability::kLatched);
-  dds::Writer<msg::UnitFramePubSubType> out(peer, dds::kCalibratedTopic);
-  dds::Reader<msg::JointAnglesPubSubType> angles(peer, dds::kJointAnglesTopic);
-  msg::CalibrationDoc doc;
-  doc.rig(dds::rig_name(rig));
-  ASSERT_TRUE(doc_out.write(doc));
-  ASSERT_TRUE(step_until(service, [&] { return service.calibrated(); }));
-  ASSERT_TRUE(out.wait_for_readers(1, milliseconds(20000)));
+  FedTracking t(rig, 0.1);
+  dds::Reader<msg::JointAnglesPubSubType> angles(t.peer, dds::kJointAnglesTopic);
+  ASSERT_TRUE(t.started());
+  tracking::TrackingService& service = t.service;
+  dds::Writer<msg::UnitFramePubSubType>& out = t.out;
   ASSERT_TRUE(service.output().wait_for_readers(1, milliseconds(20000)));
 
   const std::vector<UnitFrame> frames = elbow_frames(4.0);
