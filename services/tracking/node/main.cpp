@@ -19,8 +19,9 @@ int service_main(int argc, char** argv) {
   tracking::TrackingServiceOptions o;
   app.add_option("--rig", rig_path, "Rig YAML file")->required()->check(CLI::ExistingFile);
   app.add_option("--reorder-window", o.reorder_window_s,
-                 "Seconds of frame time a unit's frame may arrive behind later frames and still be paired in order; "
-                 "the latency paid for order (default 0.25; more when replaying faster than real time)")
+                 "Seconds of frame time a unit's frame may arrive behind later frames of its joint's units and still be "
+                 "paired in order; the latency paid for order (default 0.25; more when replaying faster than real "
+                 "time; 0: a frame goes on once its partner's frame at its time came)")
       ->check(CLI::NonNegativeNumber);
   cli::add_tracker_options(&app, o.localizer, &o.method);
   cli::add_smoothing_options(&app, o.smoothing, false, false);
