@@ -182,9 +182,11 @@ fdds::DataWriterQos Node::writer_qos(Durability d) {
   // magdot/calibration carries the whole file, of no fixed size.
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   // Acknowledgements free the writer's history: ask for them often, so a
-  // fast stream does not wait on them (at 50 ms, a 1 kHz stream of one
-  // instance filled its kStreamDepth and waited).
-  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 10'000'000);
+  // fast stream does not wait on the default 3 s heartbeat. (Every 10 ms
+  // cut the body's frame-to-angle p99 from 11 to 2-3 ms and let one elbow
+  // run at 2 kHz, but secured services on a loaded host then fell behind:
+  // docs/performance.md.)
+  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(kMaxBlocking.count() / 1000.0);
   if (d == Durability::kStream) {
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
