@@ -47,6 +47,10 @@ void take_middleware_log(const std::string& name) {
     namespace fl = eprosima::fastdds::dds;
     fl::Log::ClearConsumers();
     fl::Log::RegisterConsumer(std::make_unique<MiddlewareLog>(name));
+    // Fast DDS's warnings too (its transports' port resets, …), when asked:
+    // by default only its errors.
+    if (const char* v = std::getenv("MAGDOT_DDS_LOG"); v && std::string(v) == "warning")
+      fl::Log::SetVerbosity(fl::Log::Warning);
   });
 }
 

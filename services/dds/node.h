@@ -46,11 +46,13 @@ using client::kStatusTopic;
 using client::kStreamPositionTopic;
 
 // A stream writer keeps at most kStreamDepth unacknowledged samples per
-// instance (unit, joint) before write() waits for its readers: more in
-// flight only lets a fast source run ahead of its readers, and a reliable
-// writer pays for every unacknowledged sample at each heartbeat. Up to
-// kMaxInstances instances (Fast DDS wants room for all of them).
-inline constexpr int32_t kStreamDepth = 32;
+// instance (unit, joint) before write() waits for its readers. Readers
+// acknowledge when a heartbeat asks (every 50 ms, node.cpp), so an instance
+// can go no faster than kStreamDepth samples a heartbeat round: 128 lets
+// one unit run at 2 kHz (32 held one elbow to about 1 kHz), and more only
+// lets a fast source run further ahead of its readers. Up to kMaxInstances
+// instances (Fast DDS wants room for all of them).
+inline constexpr int32_t kStreamDepth = 128;
 
 using client::Durability;
 
@@ -144,19 +146,32 @@ class Writer {
   // No limit: wait for the readers as long as it takes (until a stop).
   void wait_without_limit() { patience_.reset(); }
   void set_patience(std::chrono::milliseconds p) { patience_ = p; }
+  // A stop's deadline: past it, once a write has been given up, the next
+  // ones are too without waiting, so what a stop still writes (a drain of
+  // held frames) ends by then whatever its readers do.
+  void give_up_after(std::chrono::steady_clock::time_point t) { deadline_ = t; }
   bool write(Sample& s) {
     using RC = eprosima::fastrtps::types::ReturnCode_t;
     const auto give_up = std::chrono::steady_clock::now() + patience_.value_or(std::chrono::milliseconds(0));
+    if (deadline_ && gave_up_ && std::chrono::steady_clock::now() >= *deadline_) {
+      ++unsent_;
+      return false;
+    }
     while (true) {
       // The overload with a handle returns a code (the other one a bool).
       const RC rc = writer_->write(&s, fdds::HANDLE_NIL);
-      if (rc == RC::RETCODE_OK) return true;
+      if (rc == RC::RETCODE_OK) {
+        gave_up_ = false;
+        return true;
+      }
       if (rc != RC::RETCODE_TIMEOUT && rc != RC::RETCODE_OUT_OF_RESOURCES)
         throw std::runtime_error("writing on " + writer_->get_topic()->get_name() + " failed (DDS return code " +
                                  std::to_string(rc()) + ")");
       ++stalls_;  // the readers' histories are full: wait for them, in slices
-      if (stop_requested() || (patience_ && std::chrono::steady_clock::now() >= give_up)) {
+      const auto now = std::chrono::steady_clock::now();
+      if (stop_requested() || (patience_ && now >= give_up) || (deadline_ && now >= *deadline_)) {
         ++unsent_;
+        gave_up_ = true;
         return false;
       }
     }
@@ -211,8 +226,9 @@ class Writer {
   Node& node_;
   fdds::DataWriter* writer_ = nullptr;
   std::optional<std::chrono::milliseconds> patience_ = kWritePatience;
+  std::optional<std::chrono::steady_clock::time_point> deadline_;
   long stalls_ = 0, unsent_ = 0, unacknowledged_ = 0;
-  bool closed_ = false;
+  bool closed_ = false, gave_up_ = false;
 };
 
 // A typed reader: the listener takes every sample into a queue that the

@@ -130,7 +130,7 @@ TEST(Dds, CloseCountsWhatNoReaderAcknowledged) {
   ASSERT_TRUE(w.flush(milliseconds(20000)));  // an answering reader acknowledges
   // All of this within the stopped reader's lease (kLeaseDuration), after
   // which it would be taken for dead and unmatched.
-  echo.signal(SIGSTOP);
+  ASSERT_TRUE(echo.pause());
   // The history holds kStreamDepth unacknowledged samples of an instance;
   // beyond that a write waits its patience, then gives the sample up, counted.
   w.set_patience(milliseconds(300));

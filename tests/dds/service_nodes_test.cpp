@@ -231,6 +231,48 @@ TEST(TrackingService, AQuietUnitHoldsUpItsOwnJointOnly) {
   EXPECT_EQ(service.counters().unaccounted(), 0) << dds::format_counters("tracking", service.counters());
 }
 
+// A stop ends within its deadline when the angles' only reader takes no
+// more (a killed body model, until its lease ends): the held frames' angles
+// that cannot go out are given up and counted, not waited for one by one
+// (which took minutes, and made a stopped tracking service look hung).
+TEST(TrackingService, AStopWithAReaderThatTakesNothingEndsByItsDeadline) {
+  const Rig& rig = elbow_rig();
+  FedTracking t(rig, 1000.0);  // every frame held until the stop
+  // A reader that never takes: once its history is full it acknowledges nothing.
+  namespace fdds = eprosima::fastdds::dds;
+  fdds::DataReaderQos q = dds::Node::reader_qos(dds::Durability::kStream);
+  q.resource_limits().max_instances = 1;
+  q.resource_limits().max_samples = q.resource_limits().max_samples_per_instance = 8;
+  fdds::DataReader* stuck = t.peer.subscriber()->create_datareader(
+      t.peer.topic(dds::kJointAnglesTopic, fdds::TypeSupport(new msg::JointAnglesPubSubType())), q, nullptr);
+  ASSERT_NE(stuck, nullptr);
+  ASSERT_TRUE(t.started());
+  ASSERT_TRUE(t.service.output().wait_for_readers(1, milliseconds(20000)));
+  const std::vector<UnitFrame> frames = elbow_frames(4.0);
+  std::map<std::string, uint64_t> seq;
+  for (const auto& f : frames) {
+    msg::UnitFrame m = dds::calibrated_frame_msg(f, 1, seq[f.unit]++);
+    ASSERT_TRUE(t.out.write(m));
+  }
+  ASSERT_TRUE(step_until(t.service, [&] { return t.service.counters().received >= frames.size(); }));
+  const dds::Count pairs = frames.size() / 2;
+  ASSERT_GT(pairs, dds::kStreamDepth + 50u);  // more than the writer and the reader hold
+
+  const milliseconds deadline(1000);
+  const auto start = Clock::now();
+  t.service.stop(deadline);
+  const auto took = std::chrono::duration_cast<milliseconds>(Clock::now() - start);
+  // The deadline, one write's slice past it, and the held pairs' solves
+  // (seconds on a loaded machine); without the deadline each angle given up
+  // waited its writer's patience, 2 s, so the stop took minutes.
+  EXPECT_LT(took, deadline + milliseconds(8000));
+  const dds::Counters& c = t.service.counters();
+  EXPECT_GE(c.published, static_cast<dds::Count>(dds::kStreamDepth)) << dds::format_counters("tracking", c);
+  EXPECT_GT(c.lost_after.at("unsent"), 0u) << dds::format_counters("tracking", c);
+  EXPECT_EQ(c.unaccounted(), 0) << dds::format_counters("tracking", c);
+  t.peer.subscriber()->delete_datareader(stuck);
+}
+
 // A restarted source (a new session, times from 0 again) is taken at once:
 // its frames give angles as they come, with no wait for the old times to
 // pass, and the old session's account is closed, not mixed in.

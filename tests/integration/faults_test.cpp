@@ -109,7 +109,11 @@ FaultRun<typename PubSub::type> run_with_fault(const CalibratedSession& e, const
       run.restarted = Clock::now();
       restarted = true;
     }
-    if (restarted && !run.arrivals.empty() && Clock::now() - idle_since > std::chrono::seconds(3)) break;
+    // Done once the session is over: the (restarted) acquisition has come
+    // to its input's end and no output came for 3 s. (Not at the first
+    // 3 s without output: after a kill, output may pause until the dead
+    // reader's lease ends, longer than that on a loaded machine.)
+    if (restarted && services.at("acquisition")->ended() && Clock::now() - idle_since > std::chrono::seconds(3)) break;
   }
   // The acquisition ends at its input's end; the others are stopped.
   for (auto it = stages.rbegin(); it != stages.rend(); ++it) {
@@ -254,10 +258,16 @@ const CalibratedSession& body() {
 // numbers; each skeleton that came holds every joint at its own time, with
 // the angles `magdot replay` gives there.
 //
-// Known hang: in about one run in ten on a loaded machine, the tracking
-// service stops publishing when its only reader (the body model) is killed,
-// and then ignores SIGTERM. Until that is mended the test runs on its own,
-// outside the suite: `ctest -L known-hang` (tests/CMakeLists.txt).
+// Known bug: in about one run in six on a loaded machine, the restarted
+// body model finds its predecessor's shared-memory port dead ("Port N
+// Zombie. Reset the port", with MAGDOT_DDS_LOG=warning) and makes it anew
+// before tracking's Fast DDS has noticed the death (its watchdog looks once
+// a second); tracking goes on writing into the old port, which no one
+// reads, and the new body model gets nothing. Over UDP alone
+// (deploy/profiles/loopback_udp.xml) that cannot happen, but the test's own
+// reader and the recorder then differ by a burst the dead writer left
+// unrepaired (32 skeletons, one run in three). So the test runs outside the
+// suite: `ctest -L known-hang` (tests/CMakeLists.txt).
 TEST(Faults, DISABLED_KilledBodyModelIsCountedByItsSkeletonsNumbers) {
   const CalibratedSession& b = body();
   const auto run = run_with_fault<msg::SkeletonPubSubType>(b, kBodyStages, dds::kSkeletonTopic, "body_model", 300);
@@ -323,7 +333,7 @@ TEST(Faults, DISABLED_KilledBodyModelIsCountedByItsSkeletonsNumbers) {
   std::printf("body model killed: %ld skeletons missing, counted by the recorder as %ld (less %ld frames without an "
               "angle of %s); discovered %.2f s after the restart, output resumed %.2f s after that\n",
               missing, counted, no_angle, pacing.c_str(), discovery_s(run), resumed);
-  EXPECT_LT(resumed, kResumeHolds_s);
+  EXPECT_LT(resumed, kResumeHolds_s) << run.log.at("tracking") << run.log.at("body_model");
   for (const char* s : {"tracking", "calibration", "body_model"})
     EXPECT_EQ(count_in(run.log.at(s), s, "unaccounted"), 0) << run.log.at(s);
 }

@@ -78,6 +78,18 @@ std::string error_of(const std::function<void()>& f) {
   return "(no error)";
 }
 
+namespace {
+// A process stuck past its deadline: its threads' stacks go to its `err`
+// before it is killed, when gdb is installed, so a rare hang leaves its
+// cause in the test's output.
+void dump_stacks(pid_t pid, const std::string& err_path) {
+  if (::access("/usr/bin/gdb", X_OK) != 0) return;
+  const std::string cmd = "{ echo '(stacks of the stuck process)'; timeout 60 /usr/bin/gdb -batch -nx -p " +
+                          std::to_string(pid) + " -ex 'thread apply all bt' 2>&1; } >> '" + err_path + "'";
+  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "(stacks of process %d not taken)\n", pid);
+}
+}  // namespace
+
 Process::Process(const std::string& program, const std::vector<std::string>& args) {
   const std::string dir = scratch_dir("run_" + std::to_string(std::rand()));
   out_path_ = dir + "/out";
@@ -123,6 +135,7 @@ RunResult Process::finish(bool terminate, int deadline_s) {
   bool killed = false;
   while (::wait4(pid_, &status, WNOHANG, &usage) == 0) {
     if (!killed && std::chrono::steady_clock::now() > end) {
+      dump_stacks(pid_, err_path_);
       ::kill(-pid_, SIGKILL);
       killed = true;
     }
@@ -141,19 +154,42 @@ bool Process::wait_for_output(const std::string& text, int deadline_s) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(deadline_s);
   while (std::chrono::steady_clock::now() < end) {
     if (read_file(out_path_).find(text) != std::string::npos) return true;
-    siginfo_t info{};
-    // Ended? (Asked without reaping it: finish() collects the result.)
-    if (done_ || (::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid_))
-      return false;
+    if (ended()) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return false;
+}
+
+bool Process::ended() {
+  siginfo_t info{};
+  // Asked without reaping it: finish() collects the result.
+  return done_ || (::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid_);
 }
 
 std::string Process::output() const { return read_file(out_path_); }
 
 void Process::signal(int sig) {
   if (!done_) ::kill(pid_, sig);
+}
+
+bool Process::pause(int deadline_s) {
+  if (done_) return false;
+  ::kill(pid_, SIGSTOP);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(deadline_s);
+  const std::string tasks = "/proc/" + std::to_string(pid_) + "/task";
+  while (std::chrono::steady_clock::now() < end) {
+    bool all = true;
+    std::error_code ec;
+    for (const auto& t : std::filesystem::directory_iterator(tasks, ec)) {
+      // The state follows the command name in parentheses: ") T ".
+      const std::string stat = read_file(t.path().string() + "/stat");
+      const size_t close = stat.rfind(')');
+      all &= close != std::string::npos && close + 2 < stat.size() && stat[close + 2] == 'T';
+    }
+    if (!ec && all) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
 }
 
 RunResult run_magdot(const std::vector<std::string>& args) { return Process(MAGDOT_BIN, args).finish(); }

@@ -79,8 +79,14 @@ class Process {
   bool wait_for_output(const std::string& text, int deadline_s);
   // Its standard output so far.
   std::string output() const;
+  // Whether it has ended (without collecting its result: finish() does).
+  bool ended();
   // Sends `sig` to it while it runs.
   void signal(int sig);
+  // SIGSTOP, and waits until every thread of it has stopped (a thread
+  // running at the signal may still send a packet): false if that did not
+  // happen within `deadline_s`.
+  bool pause(int deadline_s = 10);
   int pid() const { return pid_; }
 
  private:

@@ -157,14 +157,20 @@ void TrackingService::step(std::chrono::milliseconds timeout) {
 }
 
 void TrackingService::stop(std::chrono::milliseconds deadline) {
-  // What a stop leaves in the queue, or before the calibration came.
   // What a stop left in the queue was received, and is dropped.
   c_.dropped_by["at stop"] = in_.detach();
-  drain();
+  // The held frames' angles go out within the stop's deadline too: a
+  // reader that stopped answering (killed) would make each wait.
   const auto end = std::chrono::steady_clock::now() + deadline;
-  c_.unacknowledged = static_cast<dds::Count>(angles_out_.close(deadline));
-  poses_out_.close(std::max(std::chrono::milliseconds(0), std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                              end - std::chrono::steady_clock::now())));
+  const auto left = [&] {
+    return std::max(std::chrono::milliseconds(0),
+                    std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()));
+  };
+  angles_out_.give_up_after(end);
+  poses_out_.give_up_after(end);
+  drain();
+  c_.unacknowledged = static_cast<dds::Count>(angles_out_.close(left()));
+  poses_out_.close(left());
   sync();
   dds::count_latency(c_, in_);
   if (stage_) {
