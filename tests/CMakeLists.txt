@@ -71,12 +71,13 @@ magdot_test(service_nodes_test SOURCES dds/service_nodes_test.cpp
 magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration DDS)
 magdot_test(faults_test SOURCES integration/faults_test.cpp LIBS magdot_dds LABELS integration DDS)
 add_dependencies(faults_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
-# The body model's fault test, apart: in about one run in six a restarted
-# body model gets nothing from tracking (a Fast DDS shared-memory port reset,
-# faults_test.cpp). `ctest -L known-hang`.
-add_test(NAME KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers
-         COMMAND faults_test --gtest_also_run_disabled_tests --gtest_filter=Faults.DISABLED_KilledBodyModel*)
-set_tests_properties(KnownHang.KilledBodyModelIsCountedByItsSkeletonsNumbers PROPERTIES
+# The body model's fault test with shared memory, apart: in about one run in
+# six a restarted body model gets nothing from tracking (a Fast DDS
+# shared-memory port reset, faults_test.cpp). Over UDP it is in the suite.
+# `ctest -L known-hang`.
+add_test(NAME KnownHang.KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers
+         COMMAND faults_test --gtest_also_run_disabled_tests --gtest_filter=Faults.DISABLED_KilledBodyModelOverSharedMemory*)
+set_tests_properties(KnownHang.KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers PROPERTIES
   LABELS "integration;known-hang" RESOURCE_LOCK dds TIMEOUT 900
   ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp pipeline/batch_reader_test.cpp LIBS magdot_pipeline)

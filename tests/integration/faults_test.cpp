@@ -51,6 +51,8 @@ struct FaultRun {
   // When the restarted service was discovered: its first magdot/status.
   std::optional<Clock::time_point> rediscovered;
   std::map<std::string, std::string> log;
+  std::string recorded;  // the recorder's CSV (`magdot echo --out`)
+  long reader_lost = 0;  // what the middleware told the test's own reader it lost or rejected
 };
 
 // Runs `stages` (the last first, so that nothing is published before
@@ -75,7 +77,8 @@ FaultRun<typename PubSub::type> run_with_fault(const CalibratedSession& e, const
     std::replace(program.begin(), program.end(), '_', '-');
     return std::make_unique<Process>(program, args);
   };
-  Process echo("magdot", {"echo", topic, "--domain", d, "--timeout", "120", "--out", "/dev/null"});
+  run.recorded = scratch_dir("faults_" + victim) + "/recorded.csv";
+  Process echo("magdot", {"echo", topic, "--domain", d, "--timeout", "120", "--out", run.recorded});
   std::map<std::string, std::unique_ptr<Process>> services;
   for (const auto& s : stages) services[s] = start(s);
   bool killed = false, restarted = false;
@@ -115,6 +118,7 @@ FaultRun<typename PubSub::type> run_with_fault(const CalibratedSession& e, const
     // reader's lease ends, longer than that on a loaded machine.)
     if (restarted && services.at("acquisition")->ended() && Clock::now() - idle_since > std::chrono::seconds(3)) break;
   }
+  run.reader_lost = output.lost() + output.rejected();
   // The acquisition ends at its input's end; the others are stopped.
   for (auto it = stages.rbegin(); it != stages.rend(); ++it) {
     const RunResult r = services[*it]->finish(*it != "acquisition", *it == "acquisition" ? 60 : 10);
@@ -254,21 +258,25 @@ const CalibratedSession& body() {
 }
 
 // Body model killed: one skeleton per frame of the body's first joint, so
-// the recorder after it counts the skeletons it never made by their
+// the recorder after it counts the skeletons it never got by their
 // numbers; each skeleton that came holds every joint at its own time, with
-// the angles `magdot replay` gives there.
-//
-// Known bug: in about one run in six on a loaded machine, the restarted
-// body model finds its predecessor's shared-memory port dead ("Port N
-// Zombie. Reset the port", with MAGDOT_DDS_LOG=warning) and makes it anew
-// before tracking's Fast DDS has noticed the death (its watchdog looks once
-// a second); tracking goes on writing into the old port, which no one
-// reads, and the new body model gets nothing. Over UDP alone
-// (deploy/profiles/loopback_udp.xml) that cannot happen, but the test's own
-// reader and the recorder then differ by a burst the dead writer left
-// unrepaired (32 skeletons, one run in three). So the test runs outside the
-// suite: `ctest -L known-hang` (tests/CMakeLists.txt).
-TEST(Faults, DISABLED_KilledBodyModelIsCountedByItsSkeletonsNumbers) {
+// the angles `magdot replay` gives there. Every participant of the run uses
+// the Fast DDS profile `profile` (the test's own too: it is this process's
+// first).
+void killed_body_model_is_counted(const std::string& profile) {
+  struct Profile {  // for this run only
+    explicit Profile(const std::string& p) {
+      if (const char* v = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE")) before = v;
+      ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", p.c_str(), 1);
+    }
+    ~Profile() {
+      if (before)
+        ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", before->c_str(), 1);
+      else
+        ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+    }
+    std::optional<std::string> before;
+  } in_use(profile);
   const CalibratedSession& b = body();
   const auto run = run_with_fault<msg::SkeletonPubSubType>(b, kBodyStages, dds::kSkeletonTopic, "body_model", 300);
   const std::string pacing = load_rig(b.rig).joints.front().id;
@@ -311,31 +319,67 @@ TEST(Faults, DISABLED_KilledBodyModelIsCountedByItsSkeletonsNumbers) {
   // body model only carries the angles.
   EXPECT_LT(worst, 0.5);
   ASSERT_FALSE(got.empty());
-  // Within the span the recorder saw: the skeletons an undisturbed run
-  // makes (one per frame with an angle of the pacing joint) that never came,
-  // against the recorder's count by numbers, which also counts the frames
-  // that gave the pacing joint no angle.
-  long missing = 0, no_angle = 0;
-  const long frames = std::lround((*got.rbegin() - *got.begin()) * 50e-6) + 1;  // 50 Hz
-  for (long k = 0; k < frames; ++k) {
-    const long long us = *got.begin() + std::llround(k * 20000.0);
+  // The skeletons an undisturbed run makes (one per frame with an angle of
+  // the pacing joint) that never came, within the span a reader saw. The
+  // recorder's count by numbers (which also counts the frames that gave
+  // the pacing joint no angle) against what the recorder itself wrote: two
+  // readers may lose different samples of the dead writer's last burst.
+  auto missing_in = [&](const std::set<long long>& seen, long& no_angle) {
+    long missing = 0;
+    no_angle = 0;
+    const long frames = std::lround((*seen.rbegin() - *seen.begin()) * 50e-6) + 1;  // 50 Hz
+    for (long k = 0; k < frames; ++k) {
+      const long long us = *seen.begin() + std::llround(k * 20000.0);
+      const auto near = pacing_frames.lower_bound(us - 100);
+      const bool has_angle = near != pacing_frames.end() && *near <= us + 100;
+      if (!has_angle)
+        ++no_angle;
+      else if (!seen.count(*near))
+        ++missing;
+    }
+    return missing;
+  };
+  std::set<long long> recorded;
+  for (const auto& row : csv_rows(run.recorded)) {
+    // As the replay's frame times (the CSV rounds to the µs).
+    const long long us = std::llround(std::stod(row.at(0)) * 1e6);
     const auto near = pacing_frames.lower_bound(us - 100);
-    const bool has_angle = near != pacing_frames.end() && *near <= us + 100;
-    if (!has_angle)
-      ++no_angle;
-    else if (!got.count(*near))
-      ++missing;
+    if (near != pacing_frames.end() && *near <= us + 100) recorded.insert(*near);
   }
+  ASSERT_FALSE(recorded.empty());
+  long no_angle = 0, recorded_no_angle = 0;
+  const long missing = missing_in(got, no_angle);
+  const long recorded_missing = missing_in(recorded, recorded_no_angle);
   const long counted = count_in(run.log.at("echo"), "echo", "missing");
   EXPECT_GT(missing, 10);
-  EXPECT_NEAR(counted - no_angle, missing, 1) << run.log.at("echo");
+  EXPECT_NEAR(counted - recorded_no_angle, recorded_missing, 1) << run.log.at("echo");
   const double resumed = resume_s(run);
-  std::printf("body model killed: %ld skeletons missing, counted by the recorder as %ld (less %ld frames without an "
-              "angle of %s); discovered %.2f s after the restart, output resumed %.2f s after that\n",
-              missing, counted, no_angle, pacing.c_str(), discovery_s(run), resumed);
+  std::printf("body model killed: %ld skeletons missing at the recorder (%ld at the test's reader, which was told of "
+              "%ld lost), counted by the recorder as %ld (less %ld frames without an angle of %s); discovered %.2f s "
+              "after the restart, output resumed %.2f s after that\n",
+              recorded_missing, missing, run.reader_lost, counted, recorded_no_angle, pacing.c_str(), discovery_s(run),
+              resumed);
   EXPECT_LT(resumed, kResumeHolds_s) << run.log.at("tracking") << run.log.at("body_model");
   for (const char* s : {"tracking", "calibration", "body_model"})
     EXPECT_EQ(count_in(run.log.at(s), s, "unaccounted"), 0) << run.log.at(s);
+}
+
+// Over UDP on loopback alone (deploy/profiles/loopback_udp.xml, the
+// containers' profile).
+TEST(Faults, KilledBodyModelIsCountedByItsSkeletonsNumbers) {
+  killed_body_model_is_counted(source_path("deploy/profiles/loopback_udp.xml"));
+}
+
+// Known bug, with shared memory (the suite's profile): in about one run in
+// six on a loaded machine, the restarted body model finds its predecessor's
+// shared-memory port dead ("Port N Zombie. Reset the port", with
+// MAGDOT_DDS_LOG=warning) and makes it anew before tracking's Fast DDS has
+// noticed the death (its watchdog looks once a second); tracking goes on
+// writing into the old port, which no one reads, and the new body model
+// gets nothing. So this runs outside the suite: `ctest -L known-hang`
+// (tests/CMakeLists.txt).
+TEST(Faults, DISABLED_KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers) {
+  killed_body_model_is_counted(source_path("tests/support/fastdds_loopback.xml"));
 }
 
 }  // namespace
