@@ -48,11 +48,13 @@ using client::kStreamPositionTopic;
 // A stream writer keeps at most kStreamDepth unacknowledged samples per
 // instance (unit, joint) before write() waits for its readers. Readers
 // acknowledge when a heartbeat asks (every 50 ms, node.cpp), so an instance
-// can go no faster than kStreamDepth samples a heartbeat round: 128 lets
-// one unit run at 2 kHz (32 held one elbow to about 1 kHz), and more only
-// lets a fast source run further ahead of its readers. Up to kMaxInstances
+// can go no faster than kStreamDepth samples a heartbeat round, which holds
+// one elbow to about 1 kHz. 128 let it run at 2 kHz and cut the live body's
+// latency, but a writer so far ahead of its readers pays for every held
+// sample at each heartbeat: the body demo at full speed on a loaded host
+// then stalled its recorders (docs/performance.md). Up to kMaxInstances
 // instances (Fast DDS wants room for all of them).
-inline constexpr int32_t kStreamDepth = 128;
+inline constexpr int32_t kStreamDepth = 32;
 
 using client::Durability;
 
