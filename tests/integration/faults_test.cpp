@@ -324,28 +324,28 @@ void killed_body_model_is_counted(const std::string& profile) {
   // recorder's count by numbers (which also counts the frames that gave
   // the pacing joint no angle) against what the recorder itself wrote: two
   // readers may lose different samples of the dead writer's last burst.
+  // The pacing joint's frame within 100 µs of `us`, if it has one.
+  auto pacing_frame_at = [&](long long us) -> std::optional<long long> {
+    const auto near = pacing_frames.lower_bound(us - 100);
+    if (near != pacing_frames.end() && *near <= us + 100) return *near;
+    return std::nullopt;
+  };
   auto missing_in = [&](const std::set<long long>& seen, long& no_angle) {
     long missing = 0;
     no_angle = 0;
     const long frames = std::lround((*seen.rbegin() - *seen.begin()) * 50e-6) + 1;  // 50 Hz
     for (long k = 0; k < frames; ++k) {
-      const long long us = *seen.begin() + std::llround(k * 20000.0);
-      const auto near = pacing_frames.lower_bound(us - 100);
-      const bool has_angle = near != pacing_frames.end() && *near <= us + 100;
-      if (!has_angle)
+      const auto frame = pacing_frame_at(*seen.begin() + std::llround(k * 20000.0));
+      if (!frame)
         ++no_angle;
-      else if (!seen.count(*near))
+      else if (!seen.count(*frame))
         ++missing;
     }
     return missing;
   };
   std::set<long long> recorded;
-  for (const auto& row : csv_rows(run.recorded)) {
-    // As the replay's frame times (the CSV rounds to the µs).
-    const long long us = std::llround(std::stod(row.at(0)) * 1e6);
-    const auto near = pacing_frames.lower_bound(us - 100);
-    if (near != pacing_frames.end() && *near <= us + 100) recorded.insert(*near);
-  }
+  for (const auto& row : csv_rows(run.recorded))  // as the replay's frame times: the CSV rounds to the µs
+    if (const auto frame = pacing_frame_at(std::llround(std::stod(row.at(0)) * 1e6))) recorded.insert(*frame);
   ASSERT_FALSE(recorded.empty());
   long no_angle = 0, recorded_no_angle = 0;
   const long missing = missing_in(got, no_angle);
