@@ -118,6 +118,12 @@ void run_compose(bool secured) {
   EXPECT_EQ(r.out, "0\n") << r.err << sh(compose + "logs 2>&1").out;
   const RunResult host = echo.finish(false, 60);
   EXPECT_EQ(host.exit_code, 0) << host.err;
+  // A replay ends: the acquisition's exit line comes once its last frames
+  // are acknowledged (or its end-of-input deadline has passed).
+  r = sh(compose + "ps -q acquisition");
+  id = r.out.substr(0, r.out.find('\n'));
+  r = sh(docker.env() + "/usr/bin/docker wait " + id, 120);
+  EXPECT_EQ(r.out, "0\n") << r.err;
 
   // Every service was found healthy by its healthcheck at least once.
   for (const char* service : {"calibration", "tracking", "body-model"}) {
@@ -141,7 +147,19 @@ void run_compose(bool secured) {
   const auto live = read_skeleton(host_skeleton);
   std::map<long long, int> segments_per_stamp;
   for (const auto& [key, p] : live) ++segments_per_stamp[key.first];
-  EXPECT_GT(segments_per_stamp.size(), 900u) << "20 s at 50 Hz";
+  // Every skeleton number between the first and the last read is there or
+  // counted missing by the reader (the numbers follow the pacing joint's
+  // frames, 50 Hz). Beside other work a joint's solve can lag the others
+  // past the body model's --max-wait; the body model then passes over that
+  // beat, and the reader counts it (measured beside two busy loops: 956 and
+  // 1001 read; 835 and 854 in a suite run two tests at a time).
+  ASSERT_FALSE(segments_per_stamp.empty());
+  const long missing = count_in(host.err, "echo", "missing");
+  const long span = (segments_per_stamp.rbegin()->first - segments_per_stamp.begin()->first) / 20 + 1;
+  std::printf("host reader: %zu skeletons, %ld counted missing, numbers %ld\n", segments_per_stamp.size(), missing,
+              span);
+  EXPECT_EQ(static_cast<long>(segments_per_stamp.size()) + missing, span) << host.err;
+  EXPECT_GT(segments_per_stamp.size(), 750u) << "20 s at 50 Hz";
   body_model::Skeleton truth(rig);
   std::map<double, std::vector<AngleRow>> by_time;
   for (const auto& a : read_angles(data + "/truth.csv")) by_time[a.t_s].push_back(a);

@@ -116,11 +116,16 @@ TEST(View, ARecordedSkeletonPlaysBackAsRecorded) {
   const DemoRun demo = live_body_demo("view_playback", 150 + ::getpid() % 30, {{"MAGDOT_SPEED", "0"}, {"MAGDOT_MCAP", "1"}});
   ASSERT_EQ(demo.run.exit_code, 0) << demo.run.out << demo.run.err;
   const std::string dir = demo.dir, rig = source_path("config/rigs/body.yaml");
+  // At full speed how many skeletons come depends on how the joints' frames
+  // interleave (body_model/cadence.h): the viewer holds every one recorded.
+  const size_t recorded = poses(dir + "/skeleton.csv", false).size();
+  EXPECT_GT(recorded, 100u);
   // The recorder's CSV and the MCAP file's skeleton channel alike.
   for (const std::string& file : {dir + "/skeleton.csv", dir + "/live.mcap"}) {
     Process view(MAGDOT_BIN, {"view", "--rig", rig, "--port", "0", "--playback", file});
     const std::string url = url_of(view);
-    EXPECT_NE(view.output().find("playback, 1001 skeletons"), std::string::npos) << view.output();
+    EXPECT_NE(view.output().find("playback, " + std::to_string(recorded) + " skeletons"), std::string::npos)
+        << view.output();
     const RunResult p = sh("node " + node("check_view.mjs") + " " + url + " playback " + shots, 120);
     std::printf("%s", p.out.c_str());
     EXPECT_EQ(p.exit_code, 0) << p.out << p.err;
