@@ -49,8 +49,12 @@ void take_middleware_log(const std::string& name) {
     fl::Log::RegisterConsumer(std::make_unique<MiddlewareLog>(name));
     // Fast DDS's warnings too (its transports' port resets, …), when asked:
     // by default only its errors.
-    if (const char* v = std::getenv("MAGDOT_DDS_LOG"); v && std::string(v) == "warning")
-      fl::Log::SetVerbosity(fl::Log::Warning);
+    if (const char* v = std::getenv("MAGDOT_DDS_LOG"); v && *v) {
+      if (std::string(v) == "warning")
+        fl::Log::SetVerbosity(fl::Log::Warning);
+      else
+        std::fprintf(stderr, "%s: MAGDOT_DDS_LOG=%s ignored: the one value known is \"warning\"\n", name.c_str(), v);
+    }
   });
 }
 

@@ -253,6 +253,16 @@ TEST_P(LiveDemoUnderLoad, CarriesTheBodyToTheSkeletonAndAccountsForEveryFrame) {
 INSTANTIATE_TEST_SUITE_P(Speeds, LiveDemoUnderLoad, ::testing::Values("0", "1"),
                          [](const auto& info) { return std::string(info.param) == "0" ? "FullSpeed" : "RealTime"; });
 
+// MAGDOT_DDS_LOG knows one value; a typo is named, not ignored in silence.
+TEST(Services, AnUnknownMiddlewareLogLevelIsNamed) {
+  const std::string echo = std::string("'") + MAGDOT_BIN + "' echo magdot/status --domain " + domain() + " --timeout 1";
+  RunResult r = sh("MAGDOT_DDS_LOG=warnings " + echo, 60);
+  EXPECT_NE(r.err.find("MAGDOT_DDS_LOG=warnings ignored: the one value known is \"warning\""), std::string::npos)
+      << r.err;
+  r = sh("MAGDOT_DDS_LOG=warning " + echo, 60);
+  EXPECT_EQ(r.err.find("MAGDOT_DDS_LOG"), std::string::npos) << r.err;
+}
+
 TEST(Services, BadInputIsRefusedInOneLine) {
   const CalibratedSession& e = elbow();
   const std::string other = source_path("config/rigs/knee.yaml");
