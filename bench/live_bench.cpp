@@ -21,8 +21,9 @@
 // (the simulator's limit, as the unit's) played at SPEED times real time:
 // 1, 2, 4, 8 kHz, to find where the pipeline saturates: the angles that did
 // not come, and the latency growing as queues fill.
-// The subscribers here add one reader to each writer (a shared-memory copy
-// each); a deployment without them saves that.
+// BM_LiveBodySharedMemory: the body with shared memory besides UDP.
+// The subscribers here add one reader to each writer (a copy each); a
+// deployment without them saves that.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -278,8 +279,8 @@ void run_live(benchmark::State& state, const magdot::test::CalibratedSession& s,
 
 namespace {
 
-void BM_LiveBody(benchmark::State& state) {
-  const auto& s = session("live_body", "config/rigs/body.yaml",
+const magdot::test::CalibratedSession& body_session() {
+  return session("live_body", "config/rigs/body.yaml",
                           "seed: 71\nrate_hz: 200\nduration_s: 20\nmotions:\n"
                           "  knee_l: [{gait: {style: walk, duration_s: 20}}]\n"
                           "  knee_r: [{gait: {style: walk, duration_s: 20, stride_hz: 0.92}}]\n"
@@ -294,9 +295,20 @@ void BM_LiveBody(benchmark::State& state) {
                           "  wrist_l: [{random: {duration_s: 20, theta_min_deg: 15, theta_max_deg: 40}}]\n"
                           "  wrist_r: [{random: {duration_s: 20, theta_min_deg: 15, theta_max_deg: 40}}]\n"
                           "calibration: {bias_s: 5, thermal_s: 60, iron_s: 30}\n");
-  run_live(state, s, 200, 1, 20);
 }
+
+void BM_LiveBody(benchmark::State& state) { run_live(state, body_session(), 200, 1, 20); }
 BENCHMARK(BM_LiveBody)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+
+// The same with shared memory besides UDP (MAGDOT_TRANSPORT=shm), for every
+// participant of the run: what the transport the services leave out by
+// default would save.
+void BM_LiveBodySharedMemory(benchmark::State& state) {
+  ::setenv("MAGDOT_TRANSPORT", "shm", 1);
+  run_live(state, body_session(), 200, 1, 20);
+  ::unsetenv("MAGDOT_TRANSPORT");
+}
+BENCHMARK(BM_LiveBodySharedMemory)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 void BM_LiveElbow(benchmark::State& state) {
   const auto& s = session("live_elbow", "config/rigs/elbow.yaml",

@@ -1,5 +1,6 @@
 #include "dds/node.h"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <mutex>
@@ -11,6 +12,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "common/error.h"
 #include "dds/security.h"
@@ -129,6 +131,50 @@ static void apply_liveliness_defaults(fdds::DomainParticipantQos& qos) {
   }
 }
 
+namespace rtps = eprosima::fastdds::rtps;
+
+template <typename Kind>
+static bool is_a(const std::shared_ptr<rtps::TransportDescriptorInterface>& d) {
+  return dynamic_cast<const Kind*>(d.get()) != nullptr;
+}
+
+template <typename Kind>
+static bool has_transport(const fdds::DomainParticipantQos& qos) {
+  const auto& ts = qos.transport().user_transports;
+  return std::any_of(ts.begin(), ts.end(), is_a<Kind>);
+}
+
+// UDP alone unless MAGDOT_TRANSPORT=shm asks for shared memory besides. In
+// Fast DDS 2.9 a participant restarted after a crash can take over its
+// predecessor's shared-memory port while a peer writes on into a port it
+// made anew, and never hears from that peer (docs/services.md, "A service
+// restarted after a crash"); over UDP the restarted process binds the dead
+// one's port and gets what is sent there. A profile's own transports (an
+// interface whitelist, TCP, …) stand; MAGDOT_TRANSPORT=udp also takes
+// shared memory out of them (containers that share a kernel but not
+// /dev/shm would otherwise try it and lose the samples).
+static void apply_transport(fdds::DomainParticipantQos& qos) {
+  const char* v = std::getenv("MAGDOT_TRANSPORT");
+  const std::string want = v && *v ? v : "";
+  if (!want.empty() && want != "udp" && want != "shm")
+    fail("MAGDOT_TRANSPORT", 0, "", "expected udp or shm, not '" + want + "'");
+  auto& t = qos.transport();
+  if (want == "shm") {
+    // Fast DDS's builtin transports hold shared memory already.
+    if (!t.use_builtin_transports && !has_transport<rtps::SharedMemTransportDescriptor>(qos))
+      t.user_transports.push_back(std::make_shared<rtps::SharedMemTransportDescriptor>());
+    return;
+  }
+  if (want == "udp")
+    t.user_transports.erase(
+        std::remove_if(t.user_transports.begin(), t.user_transports.end(), is_a<rtps::SharedMemTransportDescriptor>),
+        t.user_transports.end());
+  const bool builtin = t.use_builtin_transports;
+  t.use_builtin_transports = false;
+  if ((builtin || t.user_transports.empty()) && !has_transport<rtps::UDPv4TransportDescriptor>(qos))
+    t.user_transports.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
+}
+
 long middleware_oversize() { return oversize; }
 
 std::string security_hint(const std::string& what) {
@@ -148,14 +194,7 @@ Node::Node(const std::string& name, int domain) : name_(name) {
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
   apply_liveliness_defaults(qos);
-  // MAGDOT_TRANSPORT=udp leaves out shared memory: containers that share a
-  // kernel but not /dev/shm would otherwise try it and lose the samples.
-  if (const char* t = std::getenv("MAGDOT_TRANSPORT"); t && std::string(t) == "udp") {
-    qos.transport().use_builtin_transports = false;
-    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-  } else if (t && *t && std::string(t) != "default") {
-    fail("MAGDOT_TRANSPORT", 0, "", std::string("expected udp or default, not '") + t + "'");
-  }
+  apply_transport(qos);
   // MAGDOT_SECURITY=DIR/NAME: authenticated, access-controlled, encrypted.
   if (const char* s = std::getenv("MAGDOT_SECURITY"); s && *s) apply_security(qos, s);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);

@@ -14,6 +14,8 @@
 #include "dds/status.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include "magdot_idl/magdotPubSubTypes.h"
 #include "support/test_support.h"
@@ -167,6 +169,74 @@ TEST(Dds, WithoutAProfileTheProjectLeaseApplies) {
   Node n("test-default", test_domain());
   EXPECT_EQ(n.participant()->get_qos().wire_protocol().builtin.discovery_config.leaseDuration.seconds,
             kLeaseDuration.count() / 1000);
+}
+
+// The transports a node's participant was given.
+struct Transports {
+  bool builtin = false;  // Fast DDS's own (UDP and shared memory)
+  int udp = 0, shm = 0, other = 0;
+  std::vector<std::string> udp_whitelist;  // the first UDP transport's
+};
+
+Transports transports_of(const Node& n) {
+  namespace rtps = eprosima::fastdds::rtps;
+  Transports t;
+  const auto qos = n.participant()->get_qos();
+  t.builtin = qos.transport().use_builtin_transports;
+  for (const auto& d : qos.transport().user_transports) {
+    if (const auto* u = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(d.get())) {
+      if (t.udp++ == 0) t.udp_whitelist = u->interfaceWhiteList;
+    } else if (dynamic_cast<const rtps::SharedMemTransportDescriptor*>(d.get())) {
+      ++t.shm;
+    } else {
+      ++t.other;
+    }
+  }
+  return t;
+}
+
+// As shipped, a participant has UDP alone: over shared memory, Fast DDS 2.9
+// can leave a service restarted after a crash deaf (docs/services.md).
+TEST(Dds, WithoutAProfileTheParticipantHasUdpAlone) {
+  ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");  // before this process's first node
+  ::unsetenv("MAGDOT_TRANSPORT");
+  const Transports t = transports_of(Node("test-udp", test_domain()));
+  EXPECT_FALSE(t.builtin);
+  EXPECT_EQ(t.udp, 1);
+  EXPECT_EQ(t.shm, 0);
+  EXPECT_EQ(t.other, 0);
+}
+
+// A profile's own transports stand (the suite's: UDP on 127.0.0.1 alone);
+// MAGDOT_TRANSPORT=shm adds shared memory to them, =udp takes it out again,
+// and any other value is refused, named.
+TEST(Dds, MagdotTransportAddsOrLeavesOutSharedMemory) {
+  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/tests/support/fastdds_loopback.xml", 1);
+  ::unsetenv("MAGDOT_TRANSPORT");
+  const Transports profile = transports_of(Node("test-profile", test_domain()));
+  EXPECT_FALSE(profile.builtin);
+  EXPECT_EQ(profile.udp, 1);
+  EXPECT_EQ(profile.shm, 0);
+  EXPECT_EQ(profile.udp_whitelist, std::vector<std::string>{"127.0.0.1"});
+  ::setenv("MAGDOT_TRANSPORT", "shm", 1);
+  const Transports shm = transports_of(Node("test-shm", test_domain()));
+  EXPECT_EQ(shm.udp, 1);
+  EXPECT_EQ(shm.udp_whitelist, std::vector<std::string>{"127.0.0.1"});
+  EXPECT_EQ(shm.shm, 1);
+  ::setenv("MAGDOT_TRANSPORT", "udp", 1);
+  const Transports udp = transports_of(Node("test-udp", test_domain()));
+  EXPECT_EQ(udp.udp, 1);
+  EXPECT_EQ(udp.shm, 0);
+  ::setenv("MAGDOT_TRANSPORT", "tcp", 1);
+  try {
+    Node bad("test-tcp", test_domain());
+    ADD_FAILURE() << "MAGDOT_TRANSPORT=tcp accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("MAGDOT_TRANSPORT"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'tcp'"), std::string::npos) << e.what();
+  }
+  ::unsetenv("MAGDOT_TRANSPORT");
+  ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
 }
 
 TEST(DdsConvert, SessionsAndNumbersTravelWithTheFrame) {

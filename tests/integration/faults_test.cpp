@@ -50,6 +50,7 @@ struct FaultRun {
   Clock::time_point restarted;
   // When the restarted service was discovered: its first magdot/status.
   std::optional<Clock::time_point> rediscovered;
+  int64_t restarted_wall_ns = 0;  // the restart on the status stamps' clock
   std::map<std::string, std::string> log;
   std::string recorded;  // the recorder's CSV (`magdot echo --out`)
   long reader_lost = 0;  // what the middleware told the test's own reader it lost or rejected
@@ -82,7 +83,6 @@ FaultRun<typename PubSub::type> run_with_fault(const CalibratedSession& e, const
   std::map<std::string, std::unique_ptr<Process>> services;
   for (const auto& s : stages) services[s] = start(s);
   bool killed = false, restarted = false;
-  unsigned long long last_received = 0;
   Clock::time_point killed_at;
   const auto end = Clock::now() + std::chrono::seconds(90);
   auto idle_since = Clock::now();
@@ -91,14 +91,14 @@ FaultRun<typename PubSub::type> run_with_fault(const CalibratedSession& e, const
       run.arrivals.push_back({Clock::now(), *a});
       idle_since = Clock::now();
     }
-    // The restarted service's first status: counts that start again below
-    // the dead one's (a late reader sees only the newest latched sample).
-    while (auto st = status.pop(milliseconds(0))) {
-      if (st->service() != victim) continue;
-      if (!killed) last_received = st->received();
-      if (restarted && !run.rediscovered && st->received() < std::max(last_received, 1ull))
+    // The restarted service's first status: one stamped after the restart,
+    // which the dead one cannot have sent. (Not its counts: a late reader
+    // sees only the newest latched sample, and a resuming acquisition's
+    // counts include the frames it passes over, so they soon exceed the
+    // dead one's.)
+    while (auto st = status.pop(milliseconds(0)))
+      if (restarted && !run.rediscovered && st->service() == victim && st->stamp_ns() >= run.restarted_wall_ns)
         run.rediscovered = Clock::now();
-    }
     if (!killed && run.arrivals.size() >= kill_after) {
       services[victim]->signal(SIGKILL);
       services[victim]->finish(false, 10);
@@ -108,6 +108,7 @@ FaultRun<typename PubSub::type> run_with_fault(const CalibratedSession& e, const
     // The restart a second after the kill is the fault's shape, not a wait
     // for anything.
     if (killed && !restarted && Clock::now() - killed_at >= std::chrono::seconds(1)) {
+      run.restarted_wall_ns = dds::wall_clock_ns();
       services[victim] = start(victim, true);
       run.restarted = Clock::now();
       restarted = true;
@@ -261,22 +262,21 @@ const CalibratedSession& body() {
 // the recorder after it counts the skeletons it never got by their
 // numbers; each skeleton that came holds every joint at its own time, with
 // the angles `magdot replay` gives there. Every participant of the run uses
-// the Fast DDS profile `profile` (the test's own too: it is this process's
-// first).
-void killed_body_model_is_counted(const std::string& profile) {
-  struct Profile {  // for this run only
-    explicit Profile(const std::string& p) {
-      if (const char* v = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE")) before = v;
-      ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", p.c_str(), 1);
+// the transports MAGDOT_TRANSPORT=`transport` gives ("" for the default).
+void killed_body_model_is_counted(const std::string& transport) {
+  struct Transport {  // for this run only
+    explicit Transport(const std::string& t) {
+      if (const char* v = std::getenv("MAGDOT_TRANSPORT")) before = v;
+      ::setenv("MAGDOT_TRANSPORT", t.c_str(), 1);
     }
-    ~Profile() {
+    ~Transport() {
       if (before)
-        ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", before->c_str(), 1);
+        ::setenv("MAGDOT_TRANSPORT", before->c_str(), 1);
       else
-        ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+        ::unsetenv("MAGDOT_TRANSPORT");
     }
     std::optional<std::string> before;
-  } in_use(profile);
+  } in_use(transport);
   const CalibratedSession& b = body();
   const auto run = run_with_fault<msg::SkeletonPubSubType>(b, kBodyStages, dds::kSkeletonTopic, "body_model", 300);
   const std::string pacing = load_rig(b.rig).joints.front().id;
@@ -364,22 +364,20 @@ void killed_body_model_is_counted(const std::string& profile) {
     EXPECT_EQ(count_in(run.log.at(s), s, "unaccounted"), 0) << run.log.at(s);
 }
 
-// Over UDP on loopback alone (deploy/profiles/loopback_udp.xml, the
-// containers' profile).
-TEST(Faults, KilledBodyModelIsCountedByItsSkeletonsNumbers) {
-  killed_body_model_is_counted(source_path("deploy/profiles/loopback_udp.xml"));
-}
+// Over UDP alone, as the services ship.
+TEST(Faults, KilledBodyModelIsCountedByItsSkeletonsNumbers) { killed_body_model_is_counted(""); }
 
-// Known bug, with shared memory (the suite's profile): in about one run in
-// six on a loaded machine, the restarted body model finds its predecessor's
+// Fast DDS 2.9's bug, with shared memory (MAGDOT_TRANSPORT=shm): in about
+// one run in six, the restarted service finds its predecessor's
 // shared-memory port dead ("Port N Zombie. Reset the port", with
-// MAGDOT_DDS_LOG=warning) and makes it anew before tracking's Fast DDS has
-// noticed the death (its watchdog looks once a second); tracking goes on
-// writing into the old port, which no one reads, and the new body model
-// gets nothing. So this runs outside the suite: `ctest -L known-hang`
-// (tests/CMakeLists.txt).
+// MAGDOT_DDS_LOG=warning) and makes it anew, while the peer before it
+// (tracking) has made that port anew already on its own, after its
+// watchdog took the old one for dead; tracking goes on writing into the
+// port it made, which no one reads, and the new body model gets nothing,
+// ever. It is why the services ship with UDP alone; this shows the bug
+// outside the suite: `ctest -L known-hang` (tests/CMakeLists.txt).
 TEST(Faults, DISABLED_KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers) {
-  killed_body_model_is_counted(source_path("tests/support/fastdds_loopback.xml"));
+  killed_body_model_is_counted("shm");
 }
 
 }  // namespace
