@@ -17,9 +17,11 @@ void Cadence::reading(const std::string& joint, double t_s, uint64_t session, ui
   auto [it, fresh] = latest_t_.try_emplace(joint, t_s);
   if (!fresh) it->second = std::max(it->second, t_s);
   const Beat b{t_s, session, seq};
+  if (!pace_came_) pace_came_ = now;  // the pacing joint's silence counts from the stream's start
   if (joint == joints_.front()) {
     pace_prev_ = pace_last_;
     pace_last_ = b;
+    pace_came_ = now;
     quiet_.reset();
     if (after_last(b)) pending_.push_back({b, now});
     return;
@@ -63,7 +65,7 @@ std::optional<Beat> Cadence::due(Clock::time_point now) {
       out = h.beat;
       pending_.pop_front();
     }
-  } else if (quiet_ && now - quiet_->came > max_wait_) {
+  } else if (quiet_ && now - quiet_->came > max_wait_ && now - *pace_came_ > kPacingQuiet) {
     const Beat b = numbered_on(*quiet_);
     quiet_.reset();
     if (after_last(b)) out = b;
@@ -78,6 +80,7 @@ void Cadence::restart() {
   last_.reset();
   pace_prev_.reset();
   pace_last_.reset();
+  pace_came_.reset();
   quiet_.reset();
 }
 

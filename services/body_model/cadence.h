@@ -5,9 +5,10 @@
 // subscriber counts the skeletons it missed by the gaps, and a restarted
 // body model numbers on where the stream is. A beat goes out once every
 // joint has a reading at or after its time, or `max_wait_s` after it came.
-// While the pacing joint is quiet, the newest of the other joints' readings
-// makes a beat every max_wait_s, numbered on by the pacing joint's frame
-// period, so one joint gone quiet does not stop the stream.
+// Once the pacing joint has been silent for kPacingQuiet, the newest of the
+// other joints' readings makes a beat every max_wait_s, numbered on by the
+// pacing joint's frame period, so one joint gone quiet does not stop the
+// stream.
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -29,6 +30,12 @@ class Cadence {
   // Beats held for joints that have not caught up, at most: beyond, the
   // oldest goes out as it is.
   static constexpr size_t kMaxPending = 64;
+  // How long the pacing joint may be silent before it is taken for quiet:
+  // longer than its angles were seen to come after the others' (over 0.1 s,
+  // under 0.5 s: the body at full speed on two cores), so a pacing joint
+  // that is only late still makes its own beats, where taking it for quiet
+  // passes them over.
+  static constexpr std::chrono::milliseconds kPacingQuiet{500};
 
   // `joints` in the rig's order; joints[0] paces. Not empty.
   Cadence(std::vector<std::string> joints, double max_wait_s);
@@ -55,6 +62,7 @@ class Cadence {
   std::deque<Held> pending_;
   std::optional<Beat> last_;                   // the last beat given out
   std::optional<Beat> pace_prev_, pace_last_;  // the pacing joint's two newest frames
+  std::optional<Clock::time_point> pace_came_;  // when its newest came (or the stream's first reading)
   std::optional<Held> quiet_;                  // the newest other reading past the pacing joint's
 };
 

@@ -150,10 +150,11 @@ void run_compose(bool secured) {
   // Every skeleton number between the first and the last read is there or
   // counted missing by the reader (the numbers follow the pacing joint's
   // frames, 50 Hz). Beside other work the pacing joint's angles can come
-  // later than the others' by more than the body model's --max-wait; it then
-  // passes over those beats, and the reader counts them (measured beside two
-  // busy loops: 956 and 1001 read; 835 and 854 in a suite run two tests at a
-  // time; in the run looked into, every angle had come).
+  // later than the others'; silent for longer than the body model's
+  // Cadence::kPacingQuiet it is taken for quiet, those beats are passed
+  // over, and the reader counts them (with 0.1 s, before kPacingQuiet:
+  // 956 and 1001 read beside two busy loops; 835 and 854 in a suite run two
+  // tests at a time; in the run looked into, every angle had come).
   ASSERT_FALSE(segments_per_stamp.empty());
   const long missing = count_in(host.err, "echo", "missing");
   const long span = (segments_per_stamp.rbegin()->first - segments_per_stamp.begin()->first) / 20 + 1;

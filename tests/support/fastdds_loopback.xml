@@ -1,7 +1,6 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- Fast DDS on this host only, for every test that starts participants: UDP on the
-     loopback interface alone (as the services ship: no shared memory,
-     docs/services.md; MAGDOT_TRANSPORT=shm adds it), discovery by unicast to
+     loopback interface (and shared memory), discovery by unicast to
      127.0.0.1, no multicast, so an independent implementation restricted
      to loopback (Cyclone DDS) finds every participant and can reach its
      data locators. -->
@@ -15,11 +14,16 @@
         <!-- Initial peers are tried at the ports of this many participant indices. -->
         <maxInitialPeersRange>32</maxInitialPeersRange>
       </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="magdot_loopback" is_default_profile="true">
       <rtps>
         <userTransports>
           <transport_id>loopback_udp</transport_id>
+          <transport_id>shm</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
