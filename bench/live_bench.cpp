@@ -21,9 +21,9 @@
 // (the simulator's limit, as the unit's) played at SPEED times real time:
 // 1, 2, 4, 8 kHz, to find where the pipeline saturates: the angles that did
 // not come, and the latency growing as queues fill.
-// BM_LiveBodySharedMemory: the body with shared memory besides UDP.
-// The subscribers here add one reader to each writer (a copy each); a
-// deployment without them saves that.
+// BM_LiveBodyUdp: the body over UDP alone.
+// The subscribers here add one reader to each writer (a shared-memory copy
+// each); a deployment without them saves that.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -300,15 +300,14 @@ const magdot::test::CalibratedSession& body_session() {
 void BM_LiveBody(benchmark::State& state) { run_live(state, body_session(), 200, 1, 20); }
 BENCHMARK(BM_LiveBody)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
-// The same with shared memory besides UDP (MAGDOT_TRANSPORT=shm), for every
-// participant of the run: what the transport the services leave out by
-// default would save.
-void BM_LiveBodySharedMemory(benchmark::State& state) {
-  ::setenv("MAGDOT_TRANSPORT", "shm", 1);
+// The same over UDP alone (MAGDOT_TRANSPORT=udp, as a deployment that
+// restarts its services runs), for every participant of the run.
+void BM_LiveBodyUdp(benchmark::State& state) {
+  ::setenv("MAGDOT_TRANSPORT", "udp", 1);
   run_live(state, body_session(), 200, 1, 20);
   ::unsetenv("MAGDOT_TRANSPORT");
 }
-BENCHMARK(BM_LiveBodySharedMemory)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_LiveBodyUdp)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 void BM_LiveElbow(benchmark::State& state) {
   const auto& s = session("live_elbow", "config/rigs/elbow.yaml",

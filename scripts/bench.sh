@@ -65,10 +65,10 @@ done
 for s in acquisition calibration tracking body_model; do
   printf '  %-58s %12.4g %s\n' "live body, CPU of $s" "$(value live_bench $live cpu_${s}_pct)" "% of a core"
 done
-shm=BM_LiveBodySharedMemory/iterations:1/real_time
-printf '  %-58s %s / %s us, services %s %% of a core\n' "live body with shared memory: frame to angle / skeleton p99" \
-  "$(g "$(value live_bench $shm frame_to_angle_p99_us)")" "$(g "$(value live_bench $shm frame_to_skeleton_p99_us)")" \
-  "$(g "$(value live_bench $shm cpu_all_services_pct)")"
+udp=BM_LiveBodyUdp/iterations:1/real_time
+printf '  %-58s %s / %s us, services %s %% of a core\n' "live body over UDP alone: frame to angle / skeleton p99" \
+  "$(g "$(value live_bench $udp frame_to_angle_p99_us)")" "$(g "$(value live_bench $udp frame_to_skeleton_p99_us)")" \
+  "$(g "$(value live_bench $udp cpu_all_services_pct)")"
 for speed in 5 10 20 40; do
   e=BM_LiveElbow/$speed/iterations:1/real_time
   printf '  %-58s %s / %s us, services %s %% of a core\n' "live elbow at $((200 * speed)) Hz: frame to angle p50 / p99" \

@@ -71,10 +71,10 @@ magdot_test(service_nodes_test SOURCES dds/service_nodes_test.cpp
 magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration DDS)
 magdot_test(faults_test SOURCES integration/faults_test.cpp LIBS magdot_dds LABELS integration DDS)
 add_dependencies(faults_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
-# The body model's fault test with shared memory (MAGDOT_TRANSPORT=shm),
-# apart: in about one run in six a restarted body model gets nothing from
-# tracking (Fast DDS 2.9's shared-memory port reset, faults_test.cpp), which
-# is why the services ship with UDP alone. `ctest -L known-hang`.
+# The body model's fault test with shared memory, apart: in about one run in
+# six a restarted body model gets nothing from tracking (Fast DDS 2.9's
+# shared-memory port reset, faults_test.cpp). The suite's fault tests run
+# over UDP alone (MAGDOT_TRANSPORT=udp). `ctest -L known-hang`.
 add_test(NAME KnownHang.KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers
          COMMAND faults_test --gtest_also_run_disabled_tests --gtest_filter=Faults.DISABLED_KilledBodyModelOverSharedMemory*)
 set_tests_properties(KnownHang.KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers PROPERTIES

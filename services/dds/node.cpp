@@ -144,31 +144,23 @@ static bool has_transport(const fdds::DomainParticipantQos& qos) {
   return std::any_of(ts.begin(), ts.end(), is_a<Kind>);
 }
 
-// UDP alone unless MAGDOT_TRANSPORT=shm asks for shared memory besides. In
-// Fast DDS 2.9 a participant restarted after a crash can take over its
-// predecessor's shared-memory port while a peer writes on into a port it
-// made anew, and never hears from that peer (docs/services.md, "A service
-// restarted after a crash"); over UDP the restarted process binds the dead
-// one's port and gets what is sent there. A profile's own transports (an
-// interface whitelist, TCP, …) stand; MAGDOT_TRANSPORT=udp also takes
-// shared memory out of them (containers that share a kernel but not
-// /dev/shm would otherwise try it and lose the samples).
+// MAGDOT_TRANSPORT=udp: UDP alone, shared memory taken out of a profile's
+// transports too. Containers that share a kernel but not /dev/shm would
+// otherwise try it and lose the samples, and a service restarted after a
+// crash needs it: over Fast DDS 2.9's shared memory it can hear nothing
+// from a peer, ever (docs/services.md, "A service restarted after a
+// crash"), where over UDP the restarted process binds the dead one's port
+// and gets what is sent there. Unset (or "default"): the profile's
+// transports, or Fast DDS's own (UDP and shared memory).
 static void apply_transport(fdds::DomainParticipantQos& qos) {
   const char* v = std::getenv("MAGDOT_TRANSPORT");
-  const std::string want = v && *v ? v : "";
-  if (!want.empty() && want != "udp" && want != "shm")
-    fail("MAGDOT_TRANSPORT", 0, "", "expected udp or shm, not '" + want + "'");
+  const std::string want = v && *v ? v : "default";
+  if (want == "default") return;
+  if (want != "udp") fail("MAGDOT_TRANSPORT", 0, "", "expected udp or default, not '" + want + "'");
   auto& t = qos.transport();
-  if (want == "shm") {
-    // Fast DDS's builtin transports hold shared memory already.
-    if (!t.use_builtin_transports && !has_transport<rtps::SharedMemTransportDescriptor>(qos))
-      t.user_transports.push_back(std::make_shared<rtps::SharedMemTransportDescriptor>());
-    return;
-  }
-  if (want == "udp")
-    t.user_transports.erase(
-        std::remove_if(t.user_transports.begin(), t.user_transports.end(), is_a<rtps::SharedMemTransportDescriptor>),
-        t.user_transports.end());
+  t.user_transports.erase(
+      std::remove_if(t.user_transports.begin(), t.user_transports.end(), is_a<rtps::SharedMemTransportDescriptor>),
+      t.user_transports.end());
   const bool builtin = t.use_builtin_transports;
   t.use_builtin_transports = false;
   if ((builtin || t.user_transports.empty()) && !has_transport<rtps::UDPv4TransportDescriptor>(qos))

@@ -195,38 +195,37 @@ Transports transports_of(const Node& n) {
   return t;
 }
 
-// As shipped, a participant has UDP alone: over shared memory, Fast DDS 2.9
-// can leave a service restarted after a crash deaf (docs/services.md).
-TEST(Dds, WithoutAProfileTheParticipantHasUdpAlone) {
+// Without a profile, Fast DDS's own transports (UDP and shared memory);
+// MAGDOT_TRANSPORT=udp leaves UDP alone.
+TEST(Dds, WithoutAProfileMagdotTransportUdpLeavesUdpAlone) {
   ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");  // before this process's first node
   ::unsetenv("MAGDOT_TRANSPORT");
+  EXPECT_TRUE(transports_of(Node("test-default", test_domain())).builtin);
+  ::setenv("MAGDOT_TRANSPORT", "udp", 1);
   const Transports t = transports_of(Node("test-udp", test_domain()));
   EXPECT_FALSE(t.builtin);
   EXPECT_EQ(t.udp, 1);
   EXPECT_EQ(t.shm, 0);
   EXPECT_EQ(t.other, 0);
+  ::unsetenv("MAGDOT_TRANSPORT");
 }
 
-// A profile's own transports stand (the suite's: UDP on 127.0.0.1 alone);
-// MAGDOT_TRANSPORT=shm adds shared memory to them, =udp takes it out again,
-// and any other value is refused, named.
-TEST(Dds, MagdotTransportAddsOrLeavesOutSharedMemory) {
+// A profile's own transports stand (the suite's: UDP on 127.0.0.1 and
+// shared memory); MAGDOT_TRANSPORT=udp takes shared memory out of them and
+// keeps the profile's UDP; any other value is refused, named.
+TEST(Dds, MagdotTransportUdpTakesSharedMemoryOutOfAProfile) {
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/tests/support/fastdds_loopback.xml", 1);
   ::unsetenv("MAGDOT_TRANSPORT");
   const Transports profile = transports_of(Node("test-profile", test_domain()));
   EXPECT_FALSE(profile.builtin);
   EXPECT_EQ(profile.udp, 1);
-  EXPECT_EQ(profile.shm, 0);
-  EXPECT_EQ(profile.udp_whitelist, std::vector<std::string>{"127.0.0.1"});
-  ::setenv("MAGDOT_TRANSPORT", "shm", 1);
-  const Transports shm = transports_of(Node("test-shm", test_domain()));
-  EXPECT_EQ(shm.udp, 1);
-  EXPECT_EQ(shm.udp_whitelist, std::vector<std::string>{"127.0.0.1"});
-  EXPECT_EQ(shm.shm, 1);
+  EXPECT_EQ(profile.shm, 1);
   ::setenv("MAGDOT_TRANSPORT", "udp", 1);
   const Transports udp = transports_of(Node("test-udp", test_domain()));
+  EXPECT_FALSE(udp.builtin);
   EXPECT_EQ(udp.udp, 1);
   EXPECT_EQ(udp.shm, 0);
+  EXPECT_EQ(udp.udp_whitelist, std::vector<std::string>{"127.0.0.1"});
   ::setenv("MAGDOT_TRANSPORT", "tcp", 1);
   try {
     Node bad("test-tcp", test_domain());

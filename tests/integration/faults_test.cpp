@@ -1,7 +1,9 @@
 // Faults: a service killed (SIGKILL) mid-stream and restarted a second
 // later, with the elbow replayed in real time. The stage after it counts
 // what was lost while it was down, the output resumes soon after the
-// restart, and every angle that does come equals `magdot replay`'s.
+// restart, and every angle that does come equals `magdot replay`'s. Every
+// participant of a run is on UDP alone (MAGDOT_TRANSPORT=udp), as a
+// deployment that restarts its services must be (docs/services.md).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -28,6 +30,26 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 
 int domain() { return 180 + static_cast<int>(::getpid() % 40); }
+
+// MAGDOT_TRANSPORT for one run ("" for the default: the suite's profile,
+// with shared memory), for this process's participants and the services
+// it starts.
+class TransportForRun {
+ public:
+  explicit TransportForRun(const std::string& t) {
+    if (const char* v = std::getenv("MAGDOT_TRANSPORT")) before_ = v;
+    ::setenv("MAGDOT_TRANSPORT", t.c_str(), 1);
+  }
+  ~TransportForRun() {
+    if (before_)
+      ::setenv("MAGDOT_TRANSPORT", before_->c_str(), 1);
+    else
+      ::unsetenv("MAGDOT_TRANSPORT");
+  }
+
+ private:
+  std::optional<std::string> before_;
+};
 
 // A short elbow session, calibrated like the main job, and its replay.
 const CalibratedSession& elbow() {
@@ -138,6 +160,7 @@ const std::vector<std::string> kBodyStages{"body_model", "tracking", "calibratio
 using AngleRun = FaultRun<msg::JointAngles>;
 
 AngleRun elbow_with_fault(const std::string& victim) {
+  const TransportForRun udp("udp");
   return run_with_fault<msg::JointAnglesPubSubType>(elbow(), kElbowStages, dds::kJointAnglesTopic, victim, 150);
 }
 
@@ -262,21 +285,9 @@ const CalibratedSession& body() {
 // the recorder after it counts the skeletons it never got by their
 // numbers; each skeleton that came holds every joint at its own time, with
 // the angles `magdot replay` gives there. Every participant of the run uses
-// the transports MAGDOT_TRANSPORT=`transport` gives ("" for the default).
+// the transports MAGDOT_TRANSPORT=`transport` gives.
 void killed_body_model_is_counted(const std::string& transport) {
-  struct Transport {  // for this run only
-    explicit Transport(const std::string& t) {
-      if (const char* v = std::getenv("MAGDOT_TRANSPORT")) before = v;
-      ::setenv("MAGDOT_TRANSPORT", t.c_str(), 1);
-    }
-    ~Transport() {
-      if (before)
-        ::setenv("MAGDOT_TRANSPORT", before->c_str(), 1);
-      else
-        ::unsetenv("MAGDOT_TRANSPORT");
-    }
-    std::optional<std::string> before;
-  } in_use(transport);
+  const TransportForRun in_use(transport);
   const CalibratedSession& b = body();
   const auto run = run_with_fault<msg::SkeletonPubSubType>(b, kBodyStages, dds::kSkeletonTopic, "body_model", 300);
   const std::string pacing = load_rig(b.rig).joints.front().id;
@@ -364,20 +375,19 @@ void killed_body_model_is_counted(const std::string& transport) {
     EXPECT_EQ(count_in(run.log.at(s), s, "unaccounted"), 0) << run.log.at(s);
 }
 
-// Over UDP alone, as the services ship.
-TEST(Faults, KilledBodyModelIsCountedByItsSkeletonsNumbers) { killed_body_model_is_counted(""); }
+// Over UDP alone.
+TEST(Faults, KilledBodyModelIsCountedByItsSkeletonsNumbers) { killed_body_model_is_counted("udp"); }
 
-// Fast DDS 2.9's bug, with shared memory (MAGDOT_TRANSPORT=shm): in about
-// one run in six, the restarted service finds its predecessor's
-// shared-memory port dead ("Port N Zombie. Reset the port", with
-// MAGDOT_DDS_LOG=warning) and makes it anew, while the peer before it
+// Fast DDS 2.9's bug, with shared memory (the suite's profile, Fast DDS's
+// default): in about one run in six, the restarted service finds its
+// predecessor's shared-memory port dead ("Port N Zombie. Reset the port",
+// with MAGDOT_DDS_LOG=warning) and makes it anew, while the peer before it
 // (tracking) has made that port anew already on its own, after its
 // watchdog took the old one for dead; tracking goes on writing into the
 // port it made, which no one reads, and the new body model gets nothing,
-// ever. It is why the services ship with UDP alone; this shows the bug
-// outside the suite: `ctest -L known-hang` (tests/CMakeLists.txt).
+// ever. Outside the suite: `ctest -L known-hang` (tests/CMakeLists.txt).
 TEST(Faults, DISABLED_KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers) {
-  killed_body_model_is_counted("shm");
+  killed_body_model_is_counted("");
 }
 
 }  // namespace
