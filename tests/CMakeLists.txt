@@ -92,6 +92,14 @@ add_dependencies(security_test magdot magdot-acquisition magdot-calibration magd
 target_compile_definitions(security_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_peer")
 magdot_test(hosts_test SOURCES integration/hosts_test.cpp LIBS magdot_common LABELS integration DDS)
 add_dependencies(hosts_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
+# The secured body on three hosts, apart: in 2 of 11 runs secured discovery
+# between two of the namespaces did not complete within the services' 60 s
+# (hosts_test.cpp). `ctest -L known-hang`.
+add_test(NAME KnownHang.TheSecuredBodyOnThreeHostsGivesTheOpenOnesSkeleton
+         COMMAND hosts_test --gtest_also_run_disabled_tests --gtest_filter=Hosts.DISABLED_TheSecuredBodyOnThreeHosts*)
+set_tests_properties(KnownHang.TheSecuredBodyOnThreeHostsGivesTheOpenOnesSkeleton PROPERTIES
+  LABELS "integration;known-hang" RESOURCE_LOCK dds TIMEOUT 900
+  ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
 magdot_test(compose_test SOURCES integration/compose_test.cpp LIBS magdot_body_model LABELS integration DDS)
 add_dependencies(compose_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model
                  magdot_debian_docs)
