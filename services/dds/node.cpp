@@ -138,12 +138,6 @@ static bool is_a(const std::shared_ptr<rtps::TransportDescriptorInterface>& d) {
   return dynamic_cast<const Kind*>(d.get()) != nullptr;
 }
 
-template <typename Kind>
-static bool has_transport(const fdds::DomainParticipantQos& qos) {
-  const auto& ts = qos.transport().user_transports;
-  return std::any_of(ts.begin(), ts.end(), is_a<Kind>);
-}
-
 // MAGDOT_TRANSPORT=udp: UDP alone, shared memory taken out of a profile's
 // transports too. Containers that share a kernel but not /dev/shm would
 // otherwise try it and lose the samples, and a service restarted after a
@@ -157,14 +151,25 @@ static void apply_transport(fdds::DomainParticipantQos& qos) {
   const std::string want = v && *v ? v : "default";
   if (want == "default") return;
   if (want != "udp") fail("MAGDOT_TRANSPORT", 0, "", "expected udp or default, not '" + want + "'");
-  auto& t = qos.transport();
-  t.user_transports.erase(
-      std::remove_if(t.user_transports.begin(), t.user_transports.end(), is_a<rtps::SharedMemTransportDescriptor>),
-      t.user_transports.end());
-  const bool builtin = t.use_builtin_transports;
-  t.use_builtin_transports = false;
-  if ((builtin || t.user_transports.empty()) && !has_transport<rtps::UDPv4TransportDescriptor>(qos))
-    t.user_transports.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
+  auto& ts = qos.transport().user_transports;
+  ts.erase(std::remove_if(ts.begin(), ts.end(), is_a<rtps::SharedMemTransportDescriptor>), ts.end());
+  const bool builtin = qos.transport().use_builtin_transports;
+  qos.transport().use_builtin_transports = false;
+  if ((builtin || ts.empty()) && std::none_of(ts.begin(), ts.end(), is_a<rtps::UDPv4TransportDescriptor>))
+    ts.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
+}
+
+// kUdpReceiveBufferBytes for every UDP transport that sets no receive
+// buffer of its own (a copy: a profile's descriptor is shared). Fast DDS's
+// built-in transports are left as they are: there the same setting would
+// also size the shared-memory segment.
+static void apply_receive_buffers(fdds::DomainParticipantQos& qos) {
+  for (auto& d : qos.transport().user_transports)
+    if (const auto* u = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(d.get()); u && u->receiveBufferSize == 0) {
+      auto sized = std::make_shared<rtps::UDPv4TransportDescriptor>(*u);
+      sized->receiveBufferSize = kUdpReceiveBufferBytes;
+      d = sized;
+    }
 }
 
 long middleware_oversize() { return oversize; }
@@ -187,6 +192,7 @@ Node::Node(const std::string& name, int domain) : name_(name) {
   qos.name(name);
   apply_liveliness_defaults(qos);
   apply_transport(qos);
+  apply_receive_buffers(qos);
   // MAGDOT_SECURITY=DIR/NAME: authenticated, access-controlled, encrypted.
   if (const char* s = std::getenv("MAGDOT_SECURITY"); s && *s) apply_security(qos, s);
   participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);

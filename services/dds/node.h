@@ -58,6 +58,15 @@ inline constexpr int32_t kStreamDepth = 32;
 
 using client::Durability;
 
+// The receive buffer every UDP transport of a profile or of
+// MAGDOT_TRANSPORT=udp asks its sockets for, where the profile sets none.
+// At Linux's default (208 KiB) the body's bursts (20 units' frames at one
+// instant, up to kStreamDepth samples a unit a heartbeat round) overflowed
+// it: over UDP alone on a 2-core host, 675,000 datagrams dropped in one
+// 20 s run, repaired by retransmission seconds late. Linux grants at most
+// net.core.rmem_max (docs/services.md, "Transports").
+inline constexpr uint32_t kUdpReceiveBufferBytes = 4u << 20;
+
 // A participant that stops announcing itself for this long is taken for
 // dead and its endpoints unmatched (unless a profile sets other values).
 inline constexpr std::chrono::milliseconds kLeaseDuration{2000};

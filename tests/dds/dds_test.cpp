@@ -3,9 +3,14 @@
 // calibration, and conversions refuse what does not fit the rig.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "common/error.h"
 #include "common/rig.h"
@@ -152,7 +157,7 @@ TEST(Dds, CloseCountsWhatNoReaderAcknowledged) {
 // example profile's unicast-only discovery and lease take effect. (Each test
 // runs in a process of its own, so the variable is read afresh.)
 TEST(Dds, ProfileFileSetsTheParticipant) {
-  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/deploy/profiles/initial_peers.xml", 1);
+  const test::EnvForScope profile("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/deploy/profiles/initial_peers.xml");
   Node n("test-profile", test_domain());
   const auto qos = n.participant()->get_qos();
   const auto& b = qos.wire_protocol().builtin;
@@ -162,7 +167,6 @@ TEST(Dds, ProfileFileSetsTheParticipant) {
   EXPECT_TRUE(b.metatrafficMulticastLocatorList.empty());
   EXPECT_EQ(b.discovery_config.leaseDuration.seconds, 5);  // the profile's, not the project's default
   EXPECT_EQ(qos.name().to_string(), "test-profile");     // the node still names itself
-  ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
 }
 
 TEST(Dds, WithoutAProfileTheProjectLeaseApplies) {
@@ -198,35 +202,34 @@ Transports transports_of(const Node& n) {
 // Without a profile, Fast DDS's own transports (UDP and shared memory);
 // MAGDOT_TRANSPORT=udp leaves UDP alone.
 TEST(Dds, WithoutAProfileMagdotTransportUdpLeavesUdpAlone) {
-  ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");  // before this process's first node
-  ::unsetenv("MAGDOT_TRANSPORT");
+  const test::EnvForScope no_profile("FASTRTPS_DEFAULT_PROFILES_FILE", std::nullopt);  // before this process's first node
+  std::optional<test::EnvForScope> transport(std::in_place, "MAGDOT_TRANSPORT", std::nullopt);
   EXPECT_TRUE(transports_of(Node("test-default", test_domain())).builtin);
-  ::setenv("MAGDOT_TRANSPORT", "udp", 1);
+  transport.emplace("MAGDOT_TRANSPORT", "udp");
   const Transports t = transports_of(Node("test-udp", test_domain()));
   EXPECT_FALSE(t.builtin);
   EXPECT_EQ(t.udp, 1);
   EXPECT_EQ(t.shm, 0);
   EXPECT_EQ(t.other, 0);
-  ::unsetenv("MAGDOT_TRANSPORT");
 }
 
 // A profile's own transports stand (the suite's: UDP on 127.0.0.1 and
 // shared memory); MAGDOT_TRANSPORT=udp takes shared memory out of them and
 // keeps the profile's UDP; any other value is refused, named.
 TEST(Dds, MagdotTransportUdpTakesSharedMemoryOutOfAProfile) {
-  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/tests/support/fastdds_loopback.xml", 1);
-  ::unsetenv("MAGDOT_TRANSPORT");
+  const test::EnvForScope suite("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/tests/support/fastdds_loopback.xml");
+  std::optional<test::EnvForScope> transport(std::in_place, "MAGDOT_TRANSPORT", std::nullopt);
   const Transports profile = transports_of(Node("test-profile", test_domain()));
   EXPECT_FALSE(profile.builtin);
   EXPECT_EQ(profile.udp, 1);
   EXPECT_EQ(profile.shm, 1);
-  ::setenv("MAGDOT_TRANSPORT", "udp", 1);
+  transport.emplace("MAGDOT_TRANSPORT", "udp");
   const Transports udp = transports_of(Node("test-udp", test_domain()));
   EXPECT_FALSE(udp.builtin);
   EXPECT_EQ(udp.udp, 1);
   EXPECT_EQ(udp.shm, 0);
   EXPECT_EQ(udp.udp_whitelist, std::vector<std::string>{"127.0.0.1"});
-  ::setenv("MAGDOT_TRANSPORT", "tcp", 1);
+  transport.emplace("MAGDOT_TRANSPORT", "tcp");
   try {
     Node bad("test-tcp", test_domain());
     ADD_FAILURE() << "MAGDOT_TRANSPORT=tcp accepted";
@@ -234,8 +237,48 @@ TEST(Dds, MagdotTransportUdpTakesSharedMemoryOutOfAProfile) {
     EXPECT_NE(std::string(e.what()).find("MAGDOT_TRANSPORT"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("'tcp'"), std::string::npos) << e.what();
   }
-  ::unsetenv("MAGDOT_TRANSPORT");
-  ::unsetenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+}
+
+// The receive buffers of this process's UDP sockets, as the kernel holds
+// them (SO_RCVBUF: twice what was granted).
+std::vector<int> udp_receive_buffers() {
+  std::vector<int> out;
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
+    const int fd = std::atoi(e.path().filename().c_str());
+    int type = 0, size = 0;
+    socklen_t len = sizeof type;
+    sockaddr_storage addr{};
+    socklen_t alen = sizeof addr;
+    if (::getsockopt(fd, SOL_SOCKET, SO_TYPE, &type, &len) != 0 || type != SOCK_DGRAM) continue;
+    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &alen) != 0 || addr.ss_family != AF_INET) continue;
+    len = sizeof size;
+    if (::getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &size, &len) == 0) out.push_back(size);
+  }
+  return out;
+}
+
+// Every UDP transport of a profile (here the suite's, shared memory taken
+// out) asks for kUdpReceiveBufferBytes, and its receiving sockets get them,
+// up to net.core.rmem_max: at Linux's default the body's bursts overflow it.
+TEST(Dds, UdpSocketsGetTheReceiveBufferTheBodyNeeds) {
+  const test::EnvForScope suite("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/tests/support/fastdds_loopback.xml");
+  const test::EnvForScope udp("MAGDOT_TRANSPORT", "udp");
+  const std::vector<int> before = udp_receive_buffers();
+  Node n("test-buffers", test_domain());
+  namespace rtps = eprosima::fastdds::rtps;
+  const auto qos = n.participant()->get_qos();
+  ASSERT_EQ(qos.transport().user_transports.size(), 1u);
+  const auto* u = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(qos.transport().user_transports[0].get());
+  ASSERT_NE(u, nullptr);
+  EXPECT_EQ(u->receiveBufferSize, kUdpReceiveBufferBytes);
+  long rmem_max = 0;
+  std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  ASSERT_GT(rmem_max, 0);
+  const int granted = 2 * static_cast<int>(std::min<long>(kUdpReceiveBufferBytes, rmem_max));
+  const std::vector<int> after = udp_receive_buffers();
+  ASSERT_GT(after.size(), before.size()) << "the participant opened no UDP socket";
+  EXPECT_EQ(std::count(after.begin(), after.end(), granted) - std::count(before.begin(), before.end(), granted), 2)
+      << "its two receiving sockets (discovery, data) should hold " << granted << " bytes";
 }
 
 TEST(DdsConvert, SessionsAndNumbersTravelWithTheFrame) {
