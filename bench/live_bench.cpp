@@ -303,9 +303,8 @@ BENCHMARK(BM_LiveBody)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 // The same over UDP alone (MAGDOT_TRANSPORT=udp, as a deployment that
 // restarts its services runs), for every participant of the run.
 void BM_LiveBodyUdp(benchmark::State& state) {
-  ::setenv("MAGDOT_TRANSPORT", "udp", 1);
+  const magdot::test::EnvForScope udp("MAGDOT_TRANSPORT", "udp");
   run_live(state, body_session(), 200, 1, 20);
-  ::unsetenv("MAGDOT_TRANSPORT");
 }
 BENCHMARK(BM_LiveBodyUdp)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 

@@ -109,27 +109,29 @@ void run_compose(bool secured) {
   Process echo("magdot", echo_args);
   r = sh(compose + "up -d 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
+  // A service's container, and its exit code once it has ended.
+  auto container = [&](const std::string& service) {
+    const std::string ids = sh(compose + "ps -q " + service).out;
+    return ids.substr(0, ids.find('\n'));
+  };
+  auto exit_of = [&](const std::string& service, int deadline_s) {
+    const std::string id = container(service);
+    if (id.empty()) return "no " + service + " container";
+    const RunResult w = sh(docker.env() + "/usr/bin/docker wait " + id, deadline_s);
+    return w.out + w.err;
+  };
   // The recorders end 10 s after the last skeleton.
-  r = sh(compose + "ps -q record-skeleton");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::string id = r.out.substr(0, r.out.find('\n'));
-  ASSERT_FALSE(id.empty()) << "no record-skeleton container";
-  r = sh(docker.env() + "/usr/bin/docker wait " + id, 600);
-  EXPECT_EQ(r.out, "0\n") << r.err << sh(compose + "logs 2>&1").out;
+  EXPECT_EQ(exit_of("record-skeleton", 600), "0\n") << sh(compose + "logs 2>&1").out;
   const RunResult host = echo.finish(false, 60);
   EXPECT_EQ(host.exit_code, 0) << host.err;
   // A replay ends: the acquisition's exit line comes once its last frames
   // are acknowledged (or its end-of-input deadline has passed).
-  r = sh(compose + "ps -q acquisition");
-  id = r.out.substr(0, r.out.find('\n'));
-  r = sh(docker.env() + "/usr/bin/docker wait " + id, 120);
-  EXPECT_EQ(r.out, "0\n") << r.err;
+  EXPECT_EQ(exit_of("acquisition", 120), "0\n");
 
   // Every service was found healthy by its healthcheck at least once.
   for (const char* service : {"calibration", "tracking", "body-model"}) {
-    const std::string sid = sh(compose + "ps -q " + service).out;
     r = sh(docker.env() + "/usr/bin/docker inspect --format '{{range .State.Health.Log}}{{.ExitCode}} {{end}}' " +
-           sid.substr(0, sid.find('\n')));
+           container(service));
     EXPECT_NE((" " + r.out).find(" 0 "), std::string::npos) << service << ": probes " << r.out << r.err;
   }
   r = sh(compose + "logs acquisition tracking body-model 2>&1");

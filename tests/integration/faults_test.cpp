@@ -31,26 +31,6 @@ using std::chrono::milliseconds;
 
 int domain() { return 180 + static_cast<int>(::getpid() % 40); }
 
-// MAGDOT_TRANSPORT for one run ("" for the default: the suite's profile,
-// with shared memory), for this process's participants and the services
-// it starts.
-class TransportForRun {
- public:
-  explicit TransportForRun(const std::string& t) {
-    if (const char* v = std::getenv("MAGDOT_TRANSPORT")) before_ = v;
-    ::setenv("MAGDOT_TRANSPORT", t.c_str(), 1);
-  }
-  ~TransportForRun() {
-    if (before_)
-      ::setenv("MAGDOT_TRANSPORT", before_->c_str(), 1);
-    else
-      ::unsetenv("MAGDOT_TRANSPORT");
-  }
-
- private:
-  std::optional<std::string> before_;
-};
-
 // A short elbow session, calibrated like the main job, and its replay.
 const CalibratedSession& elbow() {
   static const CalibratedSession e = elbow_sweep("faults", 9, 5, 2);
@@ -160,7 +140,7 @@ const std::vector<std::string> kBodyStages{"body_model", "tracking", "calibratio
 using AngleRun = FaultRun<msg::JointAngles>;
 
 AngleRun elbow_with_fault(const std::string& victim) {
-  const TransportForRun udp("udp");
+  const EnvForScope udp("MAGDOT_TRANSPORT", "udp");
   return run_with_fault<msg::JointAnglesPubSubType>(elbow(), kElbowStages, dds::kJointAnglesTopic, victim, 150);
 }
 
@@ -287,7 +267,7 @@ const CalibratedSession& body() {
 // the angles `magdot replay` gives there. Every participant of the run uses
 // the transports MAGDOT_TRANSPORT=`transport` gives.
 void killed_body_model_is_counted(const std::string& transport) {
-  const TransportForRun in_use(transport);
+  const EnvForScope in_use("MAGDOT_TRANSPORT", transport);
   const CalibratedSession& b = body();
   const auto run = run_with_fault<msg::SkeletonPubSubType>(b, kBodyStages, dds::kSkeletonTopic, "body_model", 300);
   const std::string pacing = load_rig(b.rig).joints.front().id;

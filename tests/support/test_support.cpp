@@ -14,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <thread>
 #include <fstream>
 #include <sstream>
@@ -235,14 +236,26 @@ CalibratedSession elbow_sweep(const std::string& name, int seed, double period_s
 
 DemoRun live_body_demo(const std::string& name, int domain, const std::vector<std::pair<std::string, std::string>>& env) {
   const std::string out = scratch_dir(name);
-  const std::string d = std::to_string(domain);
-  ::setenv("MAGDOT_DOMAIN", d.c_str(), 1);
-  ::setenv("MAGDOT_OUT", out.c_str(), 1);
-  for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-  DemoRun r{Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300),
-            out + "/live_body_demo"};
-  for (const auto& [k, v] : env) ::unsetenv(k.c_str());
-  return r;
+  const EnvForScope d("MAGDOT_DOMAIN", std::to_string(domain)), o("MAGDOT_OUT", out);
+  std::vector<std::unique_ptr<EnvForScope>> set;
+  for (const auto& [k, v] : env) set.push_back(std::make_unique<EnvForScope>(k, v));
+  return {Process("/bin/bash", {source_path("scripts/live_demo.sh"), build_dir()}).finish(false, 300),
+          out + "/live_body_demo"};
+}
+
+EnvForScope::EnvForScope(std::string name, const std::optional<std::string>& value) : name_(std::move(name)) {
+  if (const char* v = std::getenv(name_.c_str())) before_ = v;
+  if (value)
+    ::setenv(name_.c_str(), value->c_str(), 1);
+  else
+    ::unsetenv(name_.c_str());
+}
+
+EnvForScope::~EnvForScope() {
+  if (before_)
+    ::setenv(name_.c_str(), before_->c_str(), 1);
+  else
+    ::unsetenv(name_.c_str());
 }
 
 RunResult sh(const std::string& command, int deadline_s) {

@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers shared by the tests: scratch files and running the magdot CLI.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -104,6 +105,22 @@ struct DemoRun {
   std::string dir;  // …/live_body_demo: the recorders' files, session.csv, cal.yaml
 };
 DemoRun live_body_demo(const std::string& name, int domain, const std::vector<std::pair<std::string, std::string>>& env);
+
+// An environment variable set (or, with nullopt, unset) for a scope: this
+// process's participants and the programs it starts see it; its value
+// before comes back at the end of the scope, an early return or a failed
+// assertion included.
+class EnvForScope {
+ public:
+  EnvForScope(std::string name, const std::optional<std::string>& value);
+  ~EnvForScope();
+  EnvForScope(const EnvForScope&) = delete;
+  EnvForScope& operator=(const EnvForScope&) = delete;
+
+ private:
+  std::string name_;
+  std::optional<std::string> before_;
+};
 
 // `command` run by /bin/sh, stopped after `deadline_s`.
 RunResult sh(const std::string& command, int deadline_s = 900);
