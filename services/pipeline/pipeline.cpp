@@ -136,6 +136,7 @@ void TrackingStage::feed(size_t joint, const UnitFrame& f, bool count) {
 void TrackingStage::feed(const std::vector<UnitFrame>& frames, const std::vector<std::vector<tracking::WeightedReading>>& weighted,
                          size_t threads) {
   if (threads <= 1 || joints_.size() <= 1 || pair_sink_) {
+    send_held();
     for (size_t i = 0; i < frames.size(); ++i) {
       ++frames_;
       for (auto& js : joints_) feed(js, frames[i], weighted[i]);
@@ -147,9 +148,12 @@ void TrackingStage::feed(const std::vector<UnitFrame>& frames, const std::vector
   batching_ = true;
   for (auto& js : joints_) js.emitted.clear();
   // Each joint taken whole through the batch by the next free worker; the
-  // estimates wait, each with the frame that gave it.
+  // estimates wait, each with the frame that gave it, and go out while the
+  // next batch is solved: this thread (worker 0) sends the last batch's
+  // first, so the sink is called from it alone, as with one thread.
   std::atomic<size_t> next_joint{0};
-  pool_->run([&](size_t) {
+  pool_->run([&](size_t worker) {
+    if (worker == 0) send_held();
     for (size_t k = next_joint++; k < joints_.size(); k = next_joint++) {
       JointTrack& js = joints_[k];
       for (size_t i = 0; i < frames.size(); ++i) {
@@ -159,20 +163,27 @@ void TrackingStage::feed(const std::vector<UnitFrame>& frames, const std::vector
     }
   });
   batching_ = false;
-  // Out in feed()'s order: frame by frame, the joints in the rig's order.
+  for (auto& js : joints_) std::swap(js.held, js.emitted);
+  held_frames_ = frames.size();
+}
+
+void TrackingStage::send_held() {
+  // Frame by frame, the joints in the rig's order.
   std::vector<size_t>& next = merge_;
   next.assign(joints_.size(), 0);
-  for (size_t i = 0; i < frames.size(); ++i)
+  for (size_t i = 0; i < held_frames_; ++i)
     for (size_t k = 0; k < joints_.size(); ++k) {
       JointTrack& js = joints_[k];
-      while (next[k] < js.emitted.size() && js.emitted[next[k]].frame == i) {
-        const Emitted& m = js.emitted[next[k]++];
+      while (next[k] < js.held.size() && js.held[next[k]].frame == i) {
+        const Emitted& m = js.held[next[k]++];
         sink_(*js.joint, m.t_s, m.e);
       }
     }
+  held_frames_ = 0;
 }
 
 void TrackingStage::finish() {
+  send_held();
   for (auto& js : joints_) {
     if (js.pending.held) {
       solve(js, js.pending, js.last_distal.held ? &js.last_distal : nullptr, nullptr);

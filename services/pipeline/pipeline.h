@@ -87,13 +87,16 @@ class TrackingStage {
     double period = 1.0;  // shortest frame interval seen, for the pairing window
     double last_p_t = -1;
     PipelineCounts counts;  // this joint's share (all but frames)
-    std::vector<Emitted> emitted;  // in a batch
+    std::vector<Emitted> emitted;  // in the batch at hand
+    std::vector<Emitted> held;     // the batch before's, not yet out
     size_t frame = 0;  // the batch frame at hand
   };
   // One weighted frame for one joint.
   void feed(JointTrack& js, const UnitFrame& f, const std::vector<tracking::WeightedReading>& weighted);
   void solve(JointTrack& js, const Prepared& p, const Prepared* before, const Prepared* after);
   void emit(JointTrack& js, double t_s, const tracking::JointEstimate& e);
+  // The last batch's estimates out, in feed()'s order.
+  void send_held();
 
   const Rig rig_;  // with the calibration's magnets
   std::map<std::string, calibration::SkinCorrection> skin_;
@@ -104,6 +107,7 @@ class TrackingStage {
   bool batching_ = false;
   std::vector<tracking::WeightedReading> weighted_;  // feed()'s, reused
   std::vector<size_t> merge_;
+  size_t held_frames_ = 0;  // the frames of the batch whose estimates are held
   std::unique_ptr<WorkerPool> pool_;
 };
 
