@@ -54,7 +54,8 @@ class TrackingStage {
   void feed(const UnitFrame& calibrated);
   // The same for frames in time order, weighed (tracking::weigh_readings),
   // the joints shared out among `threads` workers; the sink sees the
-  // estimates in the order feed() gives them.
+  // estimates in the order feed() gives them, on this thread, a batch's
+  // during the next call (or finish()).
   void feed(const std::vector<UnitFrame>& calibrated,
             const std::vector<std::vector<tracking::WeightedReading>>& weighted, size_t threads);
   // One joint's share of a frame (`joint`: its index in the rig), for a
