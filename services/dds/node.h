@@ -60,11 +60,12 @@ using client::Durability;
 
 // The receive buffer every UDP transport of a profile or of
 // MAGDOT_TRANSPORT=udp asks its sockets for, where the profile sets none.
-// At Linux's default (208 KiB) the body model's data socket, which takes
-// the ten joints' angles, overflowed: over UDP alone on a 2-core host up to
-// 675,000 datagrams dropped in a 20 s run of the body, repaired by
-// retransmission seconds late. Linux grants at most net.core.rmem_max
-// (docs/services.md, "Transports").
+// At Linux's default (208 KiB) a participant that reads the whole data
+// flow (raw, calibrated, angles, skeletons: about 10,000 samples a second
+// for the body, on one socket) overflowed: over UDP alone on a 2-core host
+// up to 675,000 datagrams dropped in a 20 s run, repaired by
+// retransmission seconds late, while the writers waited on it. Linux
+// grants at most net.core.rmem_max (docs/services.md, "Transports").
 inline constexpr uint32_t kUdpReceiveBufferBytes = 4u << 20;
 
 // A participant that stops announcing itself for this long is taken for

@@ -259,7 +259,7 @@ std::vector<int> udp_receive_buffers() {
 
 // Every UDP transport of a profile (here the suite's, shared memory taken
 // out) asks for kUdpReceiveBufferBytes, and its receiving sockets get them,
-// up to net.core.rmem_max: at Linux's default the body model's overflowed.
+// up to net.core.rmem_max: at Linux's default a reader of every stream overflowed.
 TEST(Dds, UdpSocketsGetTheReceiveBufferTheBodyNeeds) {
   const test::EnvForScope suite("FASTRTPS_DEFAULT_PROFILES_FILE", MAGDOT_SOURCE_DIR "/tests/support/fastdds_loopback.xml");
   const test::EnvForScope udp("MAGDOT_TRANSPORT", "udp");
