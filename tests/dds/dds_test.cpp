@@ -180,6 +180,7 @@ struct Transports {
   bool builtin = false;  // Fast DDS's own (UDP and shared memory)
   int udp = 0, shm = 0, other = 0;
   std::vector<std::string> udp_whitelist;  // the first UDP transport's
+  uint32_t udp_receive_buffer = 0;         // the first UDP transport's
 };
 
 Transports transports_of(const Node& n) {
@@ -189,7 +190,10 @@ Transports transports_of(const Node& n) {
   t.builtin = qos.transport().use_builtin_transports;
   for (const auto& d : qos.transport().user_transports) {
     if (const auto* u = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(d.get())) {
-      if (t.udp++ == 0) t.udp_whitelist = u->interfaceWhiteList;
+      if (t.udp++ == 0) {
+        t.udp_whitelist = u->interfaceWhiteList;
+        t.udp_receive_buffer = u->receiveBufferSize;
+      }
     } else if (dynamic_cast<const rtps::SharedMemTransportDescriptor*>(d.get())) {
       ++t.shm;
     } else {
@@ -265,12 +269,10 @@ TEST(Dds, UdpSocketsGetTheReceiveBufferTheBodyNeeds) {
   const test::EnvForScope udp("MAGDOT_TRANSPORT", "udp");
   const std::vector<int> before = udp_receive_buffers();
   Node n("test-buffers", test_domain());
-  namespace rtps = eprosima::fastdds::rtps;
-  const auto qos = n.participant()->get_qos();
-  ASSERT_EQ(qos.transport().user_transports.size(), 1u);
-  const auto* u = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(qos.transport().user_transports[0].get());
-  ASSERT_NE(u, nullptr);
-  EXPECT_EQ(u->receiveBufferSize, kUdpReceiveBufferBytes);
+  const Transports t = transports_of(n);
+  ASSERT_EQ(t.udp, 1);
+  ASSERT_EQ(t.shm + t.other, 0);
+  EXPECT_EQ(t.udp_receive_buffer, kUdpReceiveBufferBytes);
   long rmem_max = 0;
   std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
   ASSERT_GT(rmem_max, 0);

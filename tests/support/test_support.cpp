@@ -243,20 +243,23 @@ DemoRun live_body_demo(const std::string& name, int domain, const std::vector<st
           out + "/live_body_demo"};
 }
 
-EnvForScope::EnvForScope(std::string name, const std::optional<std::string>& value) : name_(std::move(name)) {
-  if (const char* v = std::getenv(name_.c_str())) before_ = v;
+namespace {
+
+void put_env(const std::string& name, const std::optional<std::string>& value) {
   if (value)
-    ::setenv(name_.c_str(), value->c_str(), 1);
+    ::setenv(name.c_str(), value->c_str(), 1);
   else
-    ::unsetenv(name_.c_str());
+    ::unsetenv(name.c_str());
 }
 
-EnvForScope::~EnvForScope() {
-  if (before_)
-    ::setenv(name_.c_str(), before_->c_str(), 1);
-  else
-    ::unsetenv(name_.c_str());
+}  // namespace
+
+EnvForScope::EnvForScope(std::string name, const std::optional<std::string>& value) : name_(std::move(name)) {
+  if (const char* v = std::getenv(name_.c_str())) before_ = v;
+  put_env(name_, value);
 }
+
+EnvForScope::~EnvForScope() { put_env(name_, before_); }
 
 RunResult sh(const std::string& command, int deadline_s) {
   return Process("/bin/sh", {"-c", command}).finish(false, deadline_s);
