@@ -283,6 +283,29 @@ TEST(Dds, UdpSocketsGetTheReceiveBufferTheBodyNeeds) {
       << "its two receiving sockets (discovery, data) should hold " << granted << " bytes";
 }
 
+// The sockets this process's descriptors in `fd_dir` hold, as `ls -l` names them.
+std::vector<std::string> sockets_in(const std::string& fd_dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(fd_dir)) {
+    std::error_code ec;
+    const std::string target = std::filesystem::read_symlink(e.path(), ec).string();
+    if (!ec && target.rfind("socket:", 0) == 0) out.push_back(target);
+  }
+  return out;
+}
+
+// A process a test starts (a service, as a benchmark starts them) holds
+// none of the test's DDS sockets: held, they stayed bound while it lived.
+TEST(Dds, AProcessATestStartsHoldsNoneOfItsSockets) {
+  Node n("test-inherit", test_domain());
+  const std::vector<std::string> mine = sockets_in("/proc/self/fd");
+  ASSERT_FALSE(mine.empty()) << "the participant opened no socket";
+  test::Process child("/bin/sh", {"-c", "ls -l /proc/$$/fd"});
+  const test::RunResult r = child.finish(false, 60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const auto& s : mine) EXPECT_EQ(r.out.find(s), std::string::npos) << s << " inherited:\n" << r.out;
+}
+
 TEST(DdsConvert, SessionsAndNumbersTravelWithTheFrame) {
   UnitFrame f;
   f.unit = "a";

@@ -113,6 +113,10 @@ Process::Process(const std::string& program, const std::vector<std::string>& arg
     argv.push_back(nullptr);
     if (!std::freopen(out_path_.c_str(), "w", stdout) || !std::freopen(err_path_.c_str(), "w", stderr))
       ::_exit(126);
+    // Nothing of this process but its standard streams: Fast DDS's sockets
+    // are not close-on-exec, and a service holding them keeps a test's
+    // ports bound (and its receive queues shared) while it lives.
+    ::close_range(3, ~0u, 0);
     ::execv(bin.c_str(), argv.data());
     ::_exit(127);
   }
