@@ -79,6 +79,14 @@ void latched_limits(fdds::ResourceLimitsQosPolicy& r) {
 
 extern "C" void on_signal(int) { g_stop = true; }
 
+// Whether the participant authenticates the others: DDS Security, by
+// MAGDOT_SECURITY or by a profile.
+bool authenticates(const fdds::DomainParticipantQos& qos) {
+  for (const auto& p : qos.properties().properties())
+    if (p.name() == "dds.sec.auth.plugin") return true;
+  return false;
+}
+
 }  // namespace
 
 int domain_from_env(int given) {
@@ -195,7 +203,11 @@ Node::Node(const std::string& name, int domain) : name_(name) {
   apply_receive_buffers(qos);
   // MAGDOT_SECURITY=DIR/NAME: authenticated, access-controlled, encrypted.
   if (const char* s = std::getenv("MAGDOT_SECURITY"); s && *s) apply_security(qos, s);
-  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
+  // The listener hears of discovery and authentication only (no status of
+  // the node's readers and writers, which have their own).
+  peers_ = std::make_unique<Peers>(authenticates(qos));
+  participant_ =
+      fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos, peers_.get(), fdds::StatusMask::none());
   if (!participant_) {
     const char* s = std::getenv("MAGDOT_SECURITY");
     fail("--domain", 0, "", "cannot create a DDS participant on domain " + std::to_string(domain) +

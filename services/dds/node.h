@@ -28,6 +28,7 @@
 
 #include "common/limits.h"
 #include "common/error.h"
+#include "dds/peers.h"
 #include "magdot/client.h"
 
 namespace magdot::dds {
@@ -113,6 +114,8 @@ class Node {
   fdds::DomainParticipant* participant() const { return participant_; }
   fdds::Publisher* publisher() const { return publisher_; }
   fdds::Subscriber* subscriber() const { return subscriber_; }
+  // What the participant has seen of the others (for a failed wait's reason).
+  const Peers& peers() const { return *peers_; }
   // The topic, registering its type on first use.
   fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
 
@@ -121,6 +124,7 @@ class Node {
 
  private:
   std::string name_;
+  std::unique_ptr<Peers> peers_;  // outlives the participant that calls it
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
@@ -155,6 +159,7 @@ class Writer {
     if (!closed_) close(std::chrono::milliseconds(0));
     node_.publisher()->delete_datawriter(writer_);
   }
+  const Node& node() const { return node_; }
   // No limit: wait for the readers as long as it takes (until a stop).
   void wait_without_limit() { patience_.reset(); }
   void set_patience(std::chrono::milliseconds p) { patience_ = p; }

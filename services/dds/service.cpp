@@ -35,11 +35,12 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
       ->check(CLI::Range(0.001, 86400.0));
 }
 
-void throw_wait_failed(const ServiceOptions& o, const std::string& topic) {
+void throw_wait_failed(const ServiceOptions& o, const std::string& topic, const std::string& seen) {
   char seconds[32];
   std::snprintf(seconds, sizeof seconds, "%g", o.wait_timeout_s);
   fail("", 0, "--wait-subscribers",
-       "fewer than " + std::to_string(o.wait_subscribers) + " readers of " + topic + " after " + seconds + " s");
+       "fewer than " + std::to_string(o.wait_subscribers) + " readers of " + topic + " after " + seconds + " s; " +
+           seen);
 }
 
 int run_service(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {

@@ -25,15 +25,17 @@ void note_security(const std::string& name);
 // MAGDOT_SECURITY, which every participant of the process then uses).
 void add_security_option(CLI::App& app);
 
-[[noreturn]] void throw_wait_failed(const ServiceOptions& o, const std::string& topic);
+// `seen`: what the participant saw of the others (Peers::report).
+[[noreturn]] void throw_wait_failed(const ServiceOptions& o, const std::string& topic, const std::string& seen);
 
 // Waits for --wait-subscribers readers of `topic` on `writer`; throws Error
-// naming the option when they do not come within --wait-timeout.
+// naming the option, and what was seen on the domain, when they do not
+// come within --wait-timeout.
 template <typename W>
 void wait_for_subscribers(const W& writer, const ServiceOptions& o, const std::string& topic) {
   if (o.wait_subscribers <= 0) return;
   if (!writer.wait_for_readers(o.wait_subscribers, std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000))))
-    throw_wait_failed(o, topic);
+    throw_wait_failed(o, topic, writer.node().peers().report(topic, writer.matched()));
 }
 
 // Parses, installs the signal handlers and runs `body`; returns the exit

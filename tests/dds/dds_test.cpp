@@ -11,11 +11,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "common/error.h"
 #include "common/rig.h"
 #include "dds/convert.h"
 #include "dds/node.h"
+#include "dds/service.h"
 #include "dds/status.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -304,6 +306,38 @@ TEST(Dds, AProcessATestStartsHoldsNoneOfItsSockets) {
   const test::RunResult r = child.finish(false, 60);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const auto& s : mine) EXPECT_EQ(r.out.find(s), std::string::npos) << s << " inherited:\n" << r.out;
+}
+
+// A wait for readers that fails says what the participant saw: no one,
+// then a reader of the topic that asks for more than the writer offers
+// (the latched durability of a stream: discovered, never matched).
+TEST(Dds, AFailedWaitForReadersSaysWhatItSaw) {
+  Node a("test-waiting-writer", test_domain());
+  Writer<msg::UnitFramePubSubType> w(a, kRawTopic);
+  ServiceOptions o;
+  o.wait_subscribers = 1;
+  o.wait_timeout_s = 0.2;
+  auto reason = [&] {
+    try {
+      wait_for_subscribers(w, o, kRawTopic);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(the wait did not fail)");
+  };
+  EXPECT_NE(reason().find("no other participant seen"), std::string::npos) << reason();
+  Node b("test-demanding-reader", test_domain());
+  Reader<msg::UnitFramePubSubType> r(b, kRawTopic, Durability::kLatched);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (a.peers().report(kRawTopic, 0).find("discovered: 1") == std::string::npos &&
+         std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(milliseconds(20));
+  const std::string why = reason();
+  EXPECT_NE(why.find("fewer than 1 readers of magdot/raw"), std::string::npos) << why;
+  EXPECT_NE(why.find("participants seen: test-demanding-reader;"), std::string::npos) << why;
+  EXPECT_NE(why.find("readers of magdot/raw discovered: 1 (one discovered and not matched asks for incompatible QoS"),
+            std::string::npos)
+      << why;
 }
 
 TEST(DdsConvert, SessionsAndNumbersTravelWithTheFrame) {

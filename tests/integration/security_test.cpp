@@ -67,7 +67,7 @@ class LoopbackCapture {
 };
 
 struct ElbowRun {
-  std::string wire, log;
+  std::string wire, log, lonely;
   size_t angles = 0;
   long open_received = -1, cyclone_rows = -1, calibration_received = -1, acquisition_published = -1;
 };
@@ -98,7 +98,12 @@ ElbowRun run_elbow(const CalibratedSession& e, const std::string& sec, const std
                                                              e.dir + "/snoop.csv"})).finish(false, 60);
     const RunResult forge = Process("magdot-acquisition", with("snoop", {"--rig", e.rig, "--input", e.session,
                                                                          "--speed", "0"})).finish(false, 60);
-    outsiders = snoop.err + forge.err;
+    // A secured service that waits for readers, the outsiders alone beside
+    // it: its reason names them as not authenticated.
+    run.lonely = Process("magdot-acquisition", with("acquisition", {"--rig", e.rig, "--input", e.session,
+                                                                    "--wait-subscribers", "1", "--wait-timeout",
+                                                                    "3"})).finish(false, 60).err;
+    outsiders = snoop.err + forge.err + run.lonely;
     // Plain writers of raw frames and a calibration: Fast DDS, then Cyclone.
     forger.emplace("magdot-acquisition", std::vector<std::string>{"--rig", e.rig, "--input", e.session, "--speed",
                                                                   "1"});
@@ -163,6 +168,11 @@ TEST(Security, TheSecuredElbowGivesReplaysAnglesAndNoOneElseReadsThem) {
   EXPECT_NE(secured.log.find("magdot/joint_angles: cannot create a reader (the identity"), std::string::npos)
       << secured.log;
   EXPECT_NE(secured.log.find("magdot/raw: cannot create a writer (the identity"), std::string::npos) << secured.log;
+  // a secured service waiting for readers with only them about says so;
+  EXPECT_NE(secured.lonely.find("fewer than 1 readers of magdot/raw after 3 s; participants seen: "), std::string::npos)
+      << secured.lonely;
+  EXPECT_NE(secured.lonely.find("(not authenticated)"), std::string::npos) << secured.lonely;
+  std::printf("a secured service waiting alone beside the outsiders:\n%s", secured.lonely.c_str());
   // and what the plain participants published was not delivered: calibration
   // received the secured acquisition's frames alone.
   EXPECT_EQ(secured.calibration_received, secured.acquisition_published) << secured.log;

@@ -1,0 +1,48 @@
+#pragma once
+// What a participant has seen of the others on its domain, so that a wait
+// for readers that failed can say why: no participant seen (discovery: the
+// network, multicast, the profile's peers), a participant that did not
+// authenticate (DDS Security: another CA, or none), or a reader discovered
+// but not matched (incompatible QoS, or refused by its permissions).
+#include <map>
+#include <mutex>
+#include <set>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+
+namespace magdot::dds {
+
+class Peers : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  // `secured`: this participant runs DDS Security, so every other one must
+  // authenticate before its endpoints can match.
+  explicit Peers(bool secured) : secured_(secured) {}
+  // One line: the participants seen (by name, with their authentication
+  // where it failed or is pending) and the readers of `topic` discovered,
+  // of which `matched` matched a writer of this participant.
+  std::string report(const std::string& topic, int matched) const;
+
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+#if HAVE_SECURITY
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+#endif
+  void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
+
+ private:
+  enum class Auth { kNone, kAuthorized, kRefused };
+  struct Participant {
+    std::string name;
+    bool present = true;
+    Auth auth = Auth::kNone;
+  };
+  const bool secured_;
+  mutable std::mutex mutex_;
+  std::map<std::string, Participant> participants_;          // by GUID prefix
+  std::map<std::string, std::set<std::string>> readers_;     // topic -> reader GUIDs
+};
+
+}  // namespace magdot::dds
