@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -171,13 +172,35 @@ static void apply_transport(fdds::DomainParticipantQos& qos) {
 // buffer of its own (a copy: a profile's descriptor is shared). Fast DDS's
 // built-in transports are left as they are: there the same setting would
 // also size the shared-memory segment.
-static void apply_receive_buffers(fdds::DomainParticipantQos& qos) {
+// Returns the largest receive buffer the UDP transports ask for (0: none).
+static uint32_t apply_receive_buffers(fdds::DomainParticipantQos& qos) {
+  uint32_t asked = 0;
   for (auto& d : qos.transport().user_transports)
-    if (const auto* u = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(d.get()); u && u->receiveBufferSize == 0) {
-      auto sized = std::make_shared<rtps::UDPv4TransportDescriptor>(*u);
-      sized->receiveBufferSize = kUdpReceiveBufferBytes;
-      d = sized;
+    if (const auto* u = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(d.get())) {
+      if (u->receiveBufferSize == 0) {
+        auto sized = std::make_shared<rtps::UDPv4TransportDescriptor>(*u);
+        sized->receiveBufferSize = kUdpReceiveBufferBytes;
+        d = sized;
+      }
+      asked = std::max(asked, static_cast<const rtps::UDPv4TransportDescriptor&>(*d).receiveBufferSize);
     }
+  return asked;
+}
+
+// Linux grants a socket at most net.core.rmem_max, silently: once a
+// process, one line when that is less than the transports ask.
+static void note_capped_receive_buffers(const std::string& name, uint32_t asked) {
+  long rmem_max = 0;
+  std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  if (asked == 0 || rmem_max <= 0 || static_cast<unsigned long>(rmem_max) >= asked) return;
+  static std::once_flag once;
+  std::call_once(once, [&] {
+    std::fprintf(stderr,
+                 "%s: UDP receive buffers held to %ld bytes by net.core.rmem_max (asked for %u): a reader of "
+                 "several streams may overflow and wait for retransmission; raise it, e.g. sysctl -w "
+                 "net.core.rmem_max=%u (docs/services.md, \"Transports\")\n",
+                 name.c_str(), rmem_max, asked, asked);
+  });
 }
 
 long middleware_oversize() { return oversize; }
@@ -200,7 +223,7 @@ Node::Node(const std::string& name, int domain) : name_(name) {
   qos.name(name);
   apply_liveliness_defaults(qos);
   apply_transport(qos);
-  apply_receive_buffers(qos);
+  note_capped_receive_buffers(name, apply_receive_buffers(qos));
   // MAGDOT_SECURITY=DIR/NAME: authenticated, access-controlled, encrypted.
   if (const char* s = std::getenv("MAGDOT_SECURITY"); s && *s) apply_security(qos, s);
   // The listener hears of discovery and authentication only (no status of

@@ -285,6 +285,39 @@ TEST(Dds, UdpSocketsGetTheReceiveBufferTheBodyNeeds) {
       << "its two receiving sockets (discovery, data) should hold " << granted << " bytes";
 }
 
+// Linux holds a socket's receive buffer to net.core.rmem_max without a
+// word: a participant whose UDP transports ask for more says so, once.
+TEST(Dds, AReceiveBufferHeldBelowWhatWasAskedIsNamed) {
+  long rmem_max = 0;
+  std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  ASSERT_GT(rmem_max, 0);
+  auto echo_err = [](const std::string& profile) {
+    const test::EnvForScope p("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str());
+    const test::EnvForScope udp("MAGDOT_TRANSPORT", "udp");
+    const test::EnvForScope domain("MAGDOT_DOMAIN", std::to_string(test_domain()).c_str());
+    return test::Process("magdot", {"echo", "magdot/status", "--timeout", "0.2", "--out", "/dev/null"})
+        .finish(false, 60)
+        .err;
+  };
+  const std::string note = "UDP receive buffers held to " + std::to_string(rmem_max) + " bytes by net.core.rmem_max";
+  // The suite's profile: the default ask, kUdpReceiveBufferBytes.
+  const std::string as_shipped = echo_err(MAGDOT_SOURCE_DIR "/tests/support/fastdds_loopback.xml");
+  EXPECT_EQ(as_shipped.find(note) != std::string::npos, rmem_max < static_cast<long>(kUdpReceiveBufferBytes))
+      << as_shipped;
+  // A profile that asks for twice what Linux grants.
+  std::ifstream in(MAGDOT_SOURCE_DIR "/tests/support/fastdds_loopback.xml");
+  std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string type = "<type>UDPv4</type>";
+  const std::string asked = std::to_string(2 * rmem_max);
+  ASSERT_NE(xml.find(type), std::string::npos);
+  xml.insert(xml.find(type) + type.size(), "<receiveBufferSize>" + asked + "</receiveBufferSize>");
+  const std::string profile = test::scratch_dir("dds_buffers") + "/asks_more.xml";
+  std::ofstream(profile) << xml;
+  const std::string err = echo_err(profile);
+  EXPECT_NE(err.find(note + " (asked for " + asked + ")"), std::string::npos) << err;
+  EXPECT_EQ(err.find(note), err.rfind(note)) << "said more than once:\n" << err;
+}
+
 // The sockets this process's descriptors in `fd_dir` hold, as `ls -l` names them.
 std::vector<std::string> sockets_in(const std::string& fd_dir) {
   std::vector<std::string> out;
