@@ -229,8 +229,7 @@ Node::Node(const std::string& name, int domain) : name_(name) {
   // The listener hears of discovery and authentication only (no status of
   // the node's readers and writers, which have their own).
   peers_ = std::make_unique<Peers>(authenticates(qos));
-  participant_ =
-      fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos, peers_.get(), fdds::StatusMask::none());
+  participant_ = factory->create_participant(domain, qos, peers_.get(), fdds::StatusMask::none());
   if (!participant_) {
     const char* s = std::getenv("MAGDOT_SECURITY");
     fail("--domain", 0, "", "cannot create a DDS participant on domain " + std::to_string(domain) +

@@ -41,8 +41,8 @@ class Peers : public eprosima::fastdds::dds::DomainParticipantListener {
   };
   const bool secured_;
   mutable std::mutex mutex_;
-  std::map<std::string, Participant> participants_;          // by GUID prefix
-  std::map<std::string, std::set<std::string>> readers_;     // topic -> reader GUIDs
+  std::map<std::string, Participant> participants_;       // by GUID prefix
+  std::map<std::string, std::set<std::string>> readers_;  // topic -> reader GUIDs
 };
 
 }  // namespace magdot::dds
