@@ -46,6 +46,19 @@ void Peers::on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
     readers.insert(guid);
 }
 
+std::vector<std::string> Peers::stalled_handshakes(std::chrono::steady_clock::time_point now,
+                                                   std::chrono::steady_clock::duration after) const {
+  std::vector<std::string> out;
+  if (!secured_) return out;
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& [prefix, p] : participants_)
+    if (p.present && p.auth == Auth::kNone && !p.stall_told && now - p.seen >= after) {
+      p.stall_told = true;
+      out.push_back(p.name.empty() ? "participant " + prefix : p.name);
+    }
+  return out;
+}
+
 std::string Peers::report(const std::string& topic, int matched) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::string seen;

@@ -4,10 +4,12 @@
 // network, multicast, the profile's peers), a participant that did not
 // authenticate (DDS Security: another CA, or none), or a reader discovered
 // but not matched (incompatible QoS, or refused by its permissions).
+#include <chrono>
 #include <map>
 #include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
@@ -22,6 +24,11 @@ class Peers : public eprosima::fastdds::dds::DomainParticipantListener {
   // where it failed or is pending) and the readers of `topic` discovered,
   // of which `matched` matched a writer of this participant.
   std::string report(const std::string& topic, int matched) const;
+  // The names of the participants, present and not yet authenticated, seen
+  // `after` or longer before `now`: each once (a handshake that does not
+  // finish, docs/security.md).
+  std::vector<std::string> stalled_handshakes(std::chrono::steady_clock::time_point now,
+                                              std::chrono::steady_clock::duration after) const;
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
@@ -38,11 +45,13 @@ class Peers : public eprosima::fastdds::dds::DomainParticipantListener {
     std::string name;
     bool present = true;
     Auth auth = Auth::kNone;
+    std::chrono::steady_clock::time_point seen = std::chrono::steady_clock::now();
+    bool stall_told = false;
   };
   const bool secured_;
   mutable std::mutex mutex_;
-  std::map<std::string, Participant> participants_;       // by GUID prefix
-  std::map<std::string, std::set<std::string>> readers_;  // topic -> reader GUIDs
+  mutable std::map<std::string, Participant> participants_;  // by GUID prefix
+  std::map<std::string, std::set<std::string>> readers_;     // topic -> reader GUIDs
 };
 
 }  // namespace magdot::dds

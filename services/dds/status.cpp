@@ -58,7 +58,15 @@ StatusReporter::StatusReporter(Node& node, const std::string& service)
 }
 
 void StatusReporter::tick(const Counters& c) {
-  if (std::chrono::steady_clock::now() - last_ >= std::chrono::seconds(1)) publish(c);
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_ < std::chrono::seconds(1)) return;
+  publish(c);
+  const Node& node = writer_.node();
+  for (const std::string& peer : node.peers().stalled_handshakes(now, kHandshakeStall))
+    std::fprintf(stderr,
+                 "%s: the DDS Security handshake with %s has not finished after %lld s: no data flows between "
+                 "them (restart one of the two: docs/security.md)\n",
+                 node.name().c_str(), peer.c_str(), static_cast<long long>(kHandshakeStall.count()));
 }
 
 void StatusReporter::publish(const Counters& c) {

@@ -84,10 +84,15 @@ void count_latency(Counters& c, const Reader<PubSub>& in) {
   c.latency_p99_us = in.latency_us(0.99);
 }
 
+// A DDS Security handshake still unfinished this long after its peer was
+// seen is told on stderr: authentication takes well under a second here.
+inline constexpr std::chrono::seconds kHandshakeStall{10};
+
 class StatusReporter {
  public:
   StatusReporter(Node& node, const std::string& service);
-  // Publishes when a second has passed since the last report.
+  // Publishes when a second has passed since the last report; tells, once
+  // each, of a peer whose handshake has not finished after kHandshakeStall.
   void tick(const Counters& c);
   // Publishes now, waits a little for it to be acknowledged, and prints the
   // counts to stderr.

@@ -19,8 +19,10 @@
 #include "dds/node.h"
 #include "dds/service.h"
 #include "dds/status.h"
+#include "dds/status.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -283,6 +285,45 @@ TEST(Dds, UdpSocketsGetTheReceiveBufferTheBodyNeeds) {
   ASSERT_GT(after.size(), before.size()) << "the participant opened no UDP socket";
   EXPECT_EQ(std::count(after.begin(), after.end(), granted) - std::count(before.begin(), before.end(), granted), 2)
       << "its two receiving sockets (discovery, data) should hold " << granted << " bytes";
+}
+
+// A peer whose DDS Security handshake does not finish is told of once,
+// after kHandshakeStall, and only on a secured participant; one that
+// authenticated, or left, is not.
+TEST(DdsPeers, AHandshakeLeftPendingIsToldOnceAfterItsTime) {
+  namespace rtps = eprosima::fastrtps::rtps;
+  const rtps::RTPSParticipantAllocationAttributes allocation;
+  auto seen = [&](Peers& peers, uint8_t id, const std::string& name, bool present = true) {
+    rtps::ParticipantProxyData data(allocation);
+    data.m_guid.guidPrefix.value[0] = id;
+    data.m_guid.entityId = rtps::c_EntityId_RTPSParticipant;
+    data.m_participantName = name;
+    rtps::ParticipantDiscoveryInfo info(data);
+    info.status = present ? rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT
+                          : rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT;
+    peers.on_participant_discovery(nullptr, std::move(info));
+    return data.m_guid;
+  };
+  Peers secured(true), open(false);
+  seen(secured, 1, "magdot-acquisition");
+  const rtps::GUID_t authenticated = seen(secured, 2, "magdot-tracking");
+  rtps::ParticipantAuthenticationInfo ok;
+  ok.status = rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT;
+  ok.guid = authenticated;
+  secured.onParticipantAuthentication(nullptr, std::move(ok));
+  seen(secured, 3, "magdot-echo");
+  seen(secured, 3, "magdot-echo", false);
+  seen(open, 1, "magdot-acquisition");
+  const auto now = std::chrono::steady_clock::now();
+  EXPECT_TRUE(secured.stalled_handshakes(now, kHandshakeStall).empty()) << "told before its time";
+  const auto later = now + kHandshakeStall;
+  EXPECT_EQ(secured.stalled_handshakes(later, kHandshakeStall), std::vector<std::string>{"magdot-acquisition"});
+  EXPECT_TRUE(secured.stalled_handshakes(later, kHandshakeStall).empty()) << "told twice";
+  EXPECT_TRUE(open.stalled_handshakes(later, kHandshakeStall).empty()) << "no handshake on an open participant";
+  EXPECT_NE(secured.report(kRawTopic, 0).find("magdot-acquisition (authentication pending), magdot-tracking, "
+                                              "magdot-echo (gone)"),
+            std::string::npos)
+      << secured.report(kRawTopic, 0);
 }
 
 // Linux holds a socket's receive buffer to net.core.rmem_max without a
