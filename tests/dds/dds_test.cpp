@@ -19,7 +19,6 @@
 #include "dds/node.h"
 #include "dds/service.h"
 #include "dds/status.h"
-#include "dds/status.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/builtin/data/ParticipantProxyData.h>
@@ -399,7 +398,8 @@ TEST(Dds, AFailedWaitForReadersSaysWhatItSaw) {
     }
     return std::string("(the wait did not fail)");
   };
-  EXPECT_NE(reason().find("no other participant seen"), std::string::npos) << reason();
+  const std::string alone = reason();
+  EXPECT_NE(alone.find("no other participant seen"), std::string::npos) << alone;
   Node b("test-demanding-reader", test_domain());
   Reader<msg::UnitFramePubSubType> r(b, kRawTopic, Durability::kLatched);
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
