@@ -229,7 +229,7 @@ TEST(Hosts, ThreeHostsInEveryDiscoveryModeGiveTheSingleHostsSkeleton) {
 // (2026-12-17/18, one beside two busy loops, one on an idle machine) a
 // service found no reader on the next host within its 60 s
 // (calibration on A no tracking on B; tracking on B no readers on C),
-// with no middleware error logged. In 1 of 4 runs on 2026-12-18 the
+// with no middleware error logged. In 1 of 8 runs on 2026-12-18 the
 // acquisition's reason for its failed wait named where: "participants
 // seen: …, magdot-calibration (authentication pending), …": the DDS
 // Security handshake of that one pair of participants never completed in
