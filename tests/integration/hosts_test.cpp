@@ -7,6 +7,8 @@
 // discovery` on B). Each time the angles and the skeleton are the very ones
 // a single host makes.
 #include <gtest/gtest.h>
+
+#include <csignal>
 #include <unistd.h>
 
 #include <map>
@@ -171,8 +173,14 @@ HostRun run_body(const std::string& mode, const Hosts* hosts, const std::string&
   const RunResult bm = body_model->finish(true, 10), trk = tracking->finish(true, 10),
                   cal = calibration->finish(true, 10);
   // The server itself, not `fastdds discovery`'s wrapper, which would leave
-  // it running when stopped.
-  if (server) server->finish(true, 10);
+  // it running when stopped; by SIGINT, the one signal on which it deletes
+  // its participant: ended by SIGTERM it left its shared-memory segment in
+  // /dev/shm, which the namespaces share with this host.
+  if (server) {
+    server->signal(SIGINT);
+    const RunResult r = server->finish(false, 10);
+    EXPECT_EQ(r.exit_code, 0) << "the Discovery Server did not end on SIGINT: " << r.err;
+  }
   run.log = acq.err + cal.err + trk.err + bm.err + ang.err + skel.err;
   for (const auto& [stage, err] : {std::pair<std::string, std::string>{"calibration", cal.err}, {"tracking", trk.err},
                                    {"body_model", bm.err}})
