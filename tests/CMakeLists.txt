@@ -27,7 +27,6 @@ endfunction()
 
 magdot_test(common_test
   SOURCES common/rig_test.cpp common/csv_test.cpp common/atomic_file_test.cpp common/recording_test.cpp
-          common/worker_pool_test.cpp
   LIBS magdot_common)
 magdot_test(idl_test SOURCES idl/idl_roundtrip_test.cpp LIBS magdot_idl)
 magdot_test(cli_test SOURCES integration/cli_test.cpp LIBS magdot_common LABELS integration)
@@ -80,7 +79,8 @@ add_test(NAME KnownHang.KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNu
 set_tests_properties(KnownHang.KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers PROPERTIES
   LABELS "integration;known-hang" RESOURCE_LOCK dds TIMEOUT 900
   ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
-magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp pipeline/batch_reader_test.cpp LIBS magdot_pipeline)
+magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp pipeline/batch_tracking_test.cpp
+  LIBS magdot_pipeline magdot_acquisition)
 # Its own binary: it replaces the global operator new to count allocations.
 magdot_test(allocation_test SOURCES pipeline/allocation_test.cpp LIBS magdot_pipeline magdot_acquisition)
 magdot_test(body_model_test SOURCES body_model/skeleton_test.cpp body_model/cadence_test.cpp LIBS magdot_body_model)

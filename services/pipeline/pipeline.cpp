@@ -1,12 +1,11 @@
 #include "pipeline/pipeline.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 
 #include "common/error.h"
 #include "common/results_csv.h"
-#include "pipeline/batch_reader.h"
+#include "pipeline/batch_tracking.h"
 #include "tracking/evaluation.h"
 
 namespace magdot::pipeline {
@@ -50,8 +49,8 @@ PipelineCounts TrackingStage::counts() const {
 }
 
 void TrackingStage::emit(JointTrack& js, double t_s, const tracking::JointEstimate& e) {
-  if (batching_)
-    js.emitted.push_back({js.frame, t_s, e});
+  if (js.held)
+    js.held->push_back({js.frame, t_s, e});
   else
     sink_(*js.joint, t_s, e);
 }
@@ -133,57 +132,32 @@ void TrackingStage::feed(size_t joint, const UnitFrame& f, bool count) {
   feed(joints_.at(joint), f, weighted_);
 }
 
-void TrackingStage::feed(const std::vector<UnitFrame>& frames, const std::vector<std::vector<tracking::WeightedReading>>& weighted,
-                         size_t threads) {
-  if (threads <= 1 || joints_.size() <= 1 || pair_sink_) {
-    send_held();
-    for (size_t i = 0; i < frames.size(); ++i) {
-      ++frames_;
-      for (auto& js : joints_) feed(js, frames[i], weighted[i]);
-    }
-    return;
+void TrackingStage::feed(size_t joint, const UnitFrame* frames, const std::vector<tracking::WeightedReading>* weighted,
+                         size_t n, Held& held) {
+  JointTrack& js = joints_.at(joint);
+  held.clear();
+  js.held = &held;
+  for (size_t i = 0; i < n; ++i) {
+    js.frame = i;
+    feed(js, frames[i], weighted[i]);
   }
-  if (!pool_ || pool_->size() != threads) pool_ = std::make_unique<WorkerPool>(threads);
-  frames_ += static_cast<long>(frames.size());
-  batching_ = true;
-  for (auto& js : joints_) js.emitted.clear();
-  // Each joint taken whole through the batch by the next free worker; the
-  // estimates wait, each with the frame that gave it, and go out while the
-  // next batch is solved: this thread (worker 0) sends the last batch's
-  // first, so the sink is called from it alone, as with one thread.
-  std::atomic<size_t> next_joint{0};
-  pool_->run([&](size_t worker) {
-    if (worker == 0) send_held();
-    for (size_t k = next_joint++; k < joints_.size(); k = next_joint++) {
-      JointTrack& js = joints_[k];
-      for (size_t i = 0; i < frames.size(); ++i) {
-        js.frame = i;
-        feed(js, frames[i], weighted[i]);
-      }
-    }
-  });
-  batching_ = false;
-  for (auto& js : joints_) std::swap(js.held, js.emitted);
-  held_frames_ = frames.size();
+  js.held = nullptr;
 }
 
-void TrackingStage::send_held() {
-  // Frame by frame, the joints in the rig's order.
+void TrackingStage::send(std::vector<Held>& held, size_t n) {
+  frames_ += static_cast<long>(n);
   std::vector<size_t>& next = merge_;
   next.assign(joints_.size(), 0);
-  for (size_t i = 0; i < held_frames_; ++i)
-    for (size_t k = 0; k < joints_.size(); ++k) {
-      JointTrack& js = joints_[k];
-      while (next[k] < js.held.size() && js.held[next[k]].frame == i) {
-        const Emitted& m = js.held[next[k]++];
-        sink_(*js.joint, m.t_s, m.e);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t k = 0; k < joints_.size(); ++k)
+      while (next[k] < held[k].size() && held[k][next[k]].frame == i) {
+        const HeldEstimate& m = held[k][next[k]++];
+        sink_(*joints_[k].joint, m.t_s, m.e);
       }
-    }
-  held_frames_ = 0;
+  for (Held& h : held) h.clear();
 }
 
 void TrackingStage::finish() {
-  send_held();
   for (auto& js : joints_) {
     if (js.pending.held) {
       solve(js, js.pending, js.last_distal.held ? &js.last_distal : nullptr, nullptr);
@@ -204,7 +178,8 @@ PipelineCounts Pipeline::track(FrameSource& source, const EstimateSink& sink,
                                const std::function<void(double)>& progress) {
   TrackingStage stage(rig_, cal_, method_, options_, sink);
   if (pair_sink_) stage.on_pair(pair_sink_);
-  if (threads_ <= 1 || rig_.joints.size() <= 1) {
+  // A pair sink is called as the pairs are solved, so on one thread.
+  if (threads_ <= 1 || rig_.joints.size() <= 1 || pair_sink_) {
     UnitFrame f;
     while (source.next(f)) {
       corrector_.apply(f);
@@ -212,16 +187,7 @@ PipelineCounts Pipeline::track(FrameSource& source, const EstimateSink& sink,
       if (progress && stage.counts().frames % 2048 == 0) progress(source.progress());
     }
   } else {
-    // Each batch's joints shared out among the threads while the reader
-    // reads the next.
-    BatchReader reader(source, corrector_, rig_);
-    for (bool last = false; !last;) {
-      const BatchReader::Batch& batch = reader.next();
-      stage.feed(batch.frames, batch.weighted, threads_);
-      if (progress) progress(batch.progress);
-      last = batch.last;
-      reader.release();
-    }
+    BatchTracking(source, corrector_, rig_, stage).run(threads_, progress);
   }
   stage.finish();
   return stage.counts();

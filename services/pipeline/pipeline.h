@@ -14,7 +14,6 @@
 #include "common/csv.h"
 #include "common/recording.h"
 #include "common/rig.h"
-#include "common/worker_pool.h"
 #include "tracking/joint_tracker.h"
 #include "tracking/magnet_calibration.h"
 #include "tracking/motion_filter.h"
@@ -52,18 +51,30 @@ class TrackingStage {
                 tracking::LocalizerOptions options, EstimateSink sink, tracking::SmoothingOptions smoothing = {});
   ~TrackingStage();
   void feed(const UnitFrame& calibrated);
-  // The same for frames in time order, weighed (tracking::weigh_readings),
-  // the joints shared out among `threads` workers; the sink sees the
-  // estimates in the order feed() gives them, on this thread, a batch's
-  // during the next call (or finish()).
-  void feed(const std::vector<UnitFrame>& calibrated,
-            const std::vector<std::vector<tracking::WeightedReading>>& weighted, size_t threads);
   // One joint's share of a frame (`joint`: its index in the rig), for a
   // caller that keeps each joint's two streams in time order apart, so a
   // joint waits for no other's units (the tracking service). `count`: the
   // frame is counted here; a frame of units shared by joints, by one of them.
   void feed(size_t joint, const UnitFrame& calibrated, bool count);
   void on_pair(PairSink s) { pair_sink_ = std::move(s); }
+
+  // For a caller that tracks batches of weighed frames in time order on
+  // several threads (BatchTracking): one joint's estimates of a batch, each
+  // with the index of the frame that gave it.
+  struct HeldEstimate {
+    size_t frame;
+    double t_s;
+    tracking::JointEstimate e;
+  };
+  using Held = std::vector<HeldEstimate>;
+  // Joint `joint` (its index in the rig) through frames [0, n) of a batch
+  // (`weighted[i]`: frame i weighed), on any thread, one at a time a joint,
+  // the batches in order; its estimates replace `held`'s.
+  void feed(size_t joint, const UnitFrame* frames, const std::vector<tracking::WeightedReading>* weighted, size_t n,
+            Held& held);
+  // A batch of n frames, every joint through it: its estimates (`held`, by
+  // joint) to the sink in the order feed() gives them, frame by frame.
+  void send(std::vector<Held>& held, size_t n);
   // Solves the frames still waiting for a later partner frame.
   void finish();
   PipelineCounts counts() const;
@@ -74,12 +85,6 @@ class TrackingStage {
     bool held = false;  // its storage is kept when it is done with
     std::vector<tracking::WeightedReading> readings;
   };
-  // An estimate of a batch, held until the batch's estimates go out in order.
-  struct Emitted {
-    size_t frame;  // the index in the batch of the frame that gave it
-    double t_s;
-    tracking::JointEstimate e;
-  };
   struct JointTrack {
     const Joint* joint = nullptr;
     std::unique_ptr<tracking::JointTracker> tracker;
@@ -88,16 +93,13 @@ class TrackingStage {
     double period = 1.0;  // shortest frame interval seen, for the pairing window
     double last_p_t = -1;
     PipelineCounts counts;  // this joint's share (all but frames)
-    std::vector<Emitted> emitted;  // in the batch at hand
-    std::vector<Emitted> held;     // the batch before's, not yet out
-    size_t frame = 0;  // the batch frame at hand
+    Held* held = nullptr;   // where its estimates go while a batch is tracked (else the sink)
+    size_t frame = 0;       // the batch frame at hand
   };
   // One weighted frame for one joint.
   void feed(JointTrack& js, const UnitFrame& f, const std::vector<tracking::WeightedReading>& weighted);
   void solve(JointTrack& js, const Prepared& p, const Prepared* before, const Prepared* after);
   void emit(JointTrack& js, double t_s, const tracking::JointEstimate& e);
-  // The last batch's estimates out, in feed()'s order.
-  void send_held();
 
   const Rig rig_;  // with the calibration's magnets
   std::map<std::string, calibration::SkinCorrection> skin_;
@@ -105,11 +107,8 @@ class TrackingStage {
   PairSink pair_sink_;
   std::vector<JointTrack> joints_;
   long frames_ = 0;
-  bool batching_ = false;
   std::vector<tracking::WeightedReading> weighted_;  // feed()'s, reused
-  std::vector<size_t> merge_;
-  size_t held_frames_ = 0;  // the frames of the batch whose estimates are held
-  std::unique_ptr<WorkerPool> pool_;
+  std::vector<size_t> merge_;                        // send()'s, reused
 };
 
 class Pipeline {

@@ -17,6 +17,7 @@
 #include "calibration/iron_calibration.h"
 #include "calibration/thermal_fit.h"
 #include "common/recording.h"
+#include "pipeline/batch_tracking.h"
 #include "pipeline/pipeline.h"
 #include "support/test_support.h"
 
@@ -125,6 +126,29 @@ TEST(Allocation, NoneAFrameThroughTheCausalMotionFilter) {
   causal.motion_noise = tracking::kHumanMotionNoise;
   long estimates = 0;
   EXPECT_EQ(allocations_per_run(causal, 2000, 20000, estimates), 0) << "over 20,000 unit frames, causal filter";
+}
+
+TEST(Allocation, NoneABatchOnSeveralThreads) {
+  // Replay on several threads, on all of them: from the end of its fifth
+  // batch (each of the kSlots batches' storage has grown to what a batch
+  // needs) to the end of its thirteenth, each end told by progress.
+  const Session& k = knee();
+  RawRecordingReader reader(k.dir + "/session.csv", &k.rig);
+  const calibration::FrameCorrector correct(k.rig, &k.cal);
+  long estimates = 0;
+  pipeline::TrackingStage stage(k.rig, &k.cal, tracking::Method::kJoint, {},
+                                [&](const Joint&, double, const tracking::JointEstimate&) { ++estimates; });
+  static_assert(pipeline::BatchTracking::kSlots < 5);
+  long batches = 0, at_fifth = 0, at_13th = 0, estimates_between = 0;
+  pipeline::BatchTracking(reader, correct, k.rig, stage).run(3, [&](double) {
+    ++batches;
+    if (batches == 5) at_fifth = g_allocations.load(), estimates_between = -estimates;
+    if (batches == 13) at_13th = g_allocations.load(), estimates_between += estimates;
+  });
+  ASSERT_GE(batches, 13) << "the recording is too short";
+  EXPECT_GT(estimates_between, 4 * static_cast<long>(pipeline::BatchTracking::kBatch) - 10)
+      << "the batches gave no estimates";
+  EXPECT_EQ(at_13th - at_fifth, 0) << "over eight batches of 2,048 unit frames, three threads";
 }
 
 }  // namespace
