@@ -70,15 +70,6 @@ magdot_test(service_nodes_test SOURCES dds/service_nodes_test.cpp
 magdot_test(services_test SOURCES integration/services_test.cpp LIBS magdot_common LABELS integration DDS)
 magdot_test(faults_test SOURCES integration/faults_test.cpp LIBS magdot_dds LABELS integration DDS)
 add_dependencies(faults_test magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)
-# The body model's fault test with shared memory, apart: in about one run in
-# six a restarted body model gets nothing from tracking (Fast DDS 2.9's
-# shared-memory port reset, faults_test.cpp). The suite's fault tests run
-# over UDP alone (MAGDOT_TRANSPORT=udp). `ctest -L known-hang`.
-add_test(NAME KnownHang.KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers
-         COMMAND faults_test --gtest_also_run_disabled_tests --gtest_filter=Faults.DISABLED_KilledBodyModelOverSharedMemory*)
-set_tests_properties(KnownHang.KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers PROPERTIES
-  LABELS "integration;known-hang" RESOURCE_LOCK dds TIMEOUT 900
-  ENVIRONMENT FASTRTPS_DEFAULT_PROFILES_FILE=${PROJECT_SOURCE_DIR}/tests/support/fastdds_loopback.xml)
 magdot_test(pipeline_test SOURCES pipeline/time_order_test.cpp pipeline/batch_tracking_test.cpp
   LIBS magdot_pipeline magdot_acquisition)
 # Its own binary: it replaces the global operator new to count allocations.

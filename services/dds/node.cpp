@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -149,12 +150,8 @@ static bool is_a(const std::shared_ptr<rtps::TransportDescriptorInterface>& d) {
 
 // MAGDOT_TRANSPORT=udp: UDP alone, shared memory taken out of a profile's
 // transports too. Containers that share a kernel but not /dev/shm would
-// otherwise try it and lose the samples, and a service restarted after a
-// crash needs it: over Fast DDS 2.9's shared memory it can hear nothing
-// from a peer, ever (docs/services.md, "A service restarted after a
-// crash"), where over UDP the restarted process binds the dead one's port
-// and gets what is sent there. Unset (or "default"): the profile's
-// transports, or Fast DDS's own (UDP and shared memory).
+// otherwise try it and lose the samples. Unset (or "default"): the
+// profile's transports, or Fast DDS's own (UDP and shared memory).
 static void apply_transport(fdds::DomainParticipantQos& qos) {
   const char* v = std::getenv("MAGDOT_TRANSPORT");
   const std::string want = v && *v ? v : "default";
@@ -166,6 +163,54 @@ static void apply_transport(fdds::DomainParticipantQos& qos) {
   qos.transport().use_builtin_transports = false;
   if ((builtin || ts.empty()) && std::none_of(ts.begin(), ts.end(), is_a<rtps::UDPv4TransportDescriptor>))
     ts.push_back(std::make_shared<rtps::UDPv4TransportDescriptor>());
+}
+
+// Fast DDS 2.9's shared memory after a crash: a killed process leaves its
+// port's segment behind (/dev/shm/fastrtps_portN and its lock file, no
+// longer locked). A peer that was writing to it takes it for dead and makes
+// it anew; a service restarted on the same port then takes the peer's new
+// segment for dead in its turn and makes another, and the peer goes on
+// writing into the one it made, which no one reads: the restarted service
+// hears nothing from that peer, ever (docs/services.md, "A service
+// restarted after a crash").
+// Fast DDS starts every process's participant at index 0 and moves on past
+// ports that are held, so it takes a dead process's port again. A
+// participant that uses shared memory here starts at the first index whose
+// ports have no segment at all, among those its peers look for by unicast
+// (maxInitialPeersRange): a port a dead process left is not taken again
+// (until `fastdds shm clean` removes it). A profile's own participantID is
+// kept; with every such index taken, Fast DDS chooses as before.
+static bool uses_shared_memory(const fdds::DomainParticipantQos& qos) {
+  const auto& ts = qos.transport().user_transports;
+  return qos.transport().use_builtin_transports ||
+         std::any_of(ts.begin(), ts.end(), is_a<rtps::SharedMemTransportDescriptor>);
+}
+
+// Returns whether it set one.
+static bool choose_participant_index(fdds::DomainParticipantQos& qos, int domain) {
+  auto& wire = qos.wire_protocol();
+  if (wire.participant_id >= 0 || !uses_shared_memory(qos)) return false;
+  uint32_t range = 0;
+  auto narrow = [&](const rtps::UDPv4TransportDescriptor& u) {
+    range = range == 0 ? u.maxInitialPeersRange : std::min(range, u.maxInitialPeersRange);
+  };
+  if (qos.transport().use_builtin_transports) narrow(rtps::UDPv4TransportDescriptor());
+  for (const auto& d : qos.transport().user_transports)
+    if (const auto* u = dynamic_cast<const rtps::UDPv4TransportDescriptor*>(d.get())) narrow(*u);
+  if (range == 0) range = rtps::UDPv4TransportDescriptor().maxInitialPeersRange;
+  const auto& port = wire.port;
+  auto left_behind = [&](uint32_t index, uint16_t offset) {
+    const uint32_t n = port.portBase + port.domainIDGain * static_cast<uint32_t>(domain) + offset +
+                       port.participantIDGain * index;
+    std::error_code ec;
+    return std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(n), ec);
+  };
+  for (uint32_t i = 0; i < range; ++i)
+    if (!left_behind(i, port.offsetd1) && !left_behind(i, port.offsetd3)) {
+      wire.participant_id = static_cast<int32_t>(i);
+      return true;
+    }
+  return false;
 }
 
 // kUdpReceiveBufferBytes for every UDP transport that sets no receive
@@ -224,12 +269,19 @@ Node::Node(const std::string& name, int domain) : name_(name) {
   apply_liveliness_defaults(qos);
   apply_transport(qos);
   note_capped_receive_buffers(name, apply_receive_buffers(qos));
+  const bool chosen = choose_participant_index(qos, domain);
   // MAGDOT_SECURITY=DIR/NAME: authenticated, access-controlled, encrypted.
   if (const char* s = std::getenv("MAGDOT_SECURITY"); s && *s) apply_security(qos, s);
   // The listener hears of discovery and authentication only (no status of
   // the node's readers and writers, which have their own).
   peers_ = std::make_unique<Peers>(authenticates(qos));
   participant_ = factory->create_participant(domain, qos, peers_.get(), fdds::StatusMask::none());
+  if (!participant_ && chosen) {
+    // The index is one this process's other participants hold (made
+    // without a Node, their ports elsewhere): Fast DDS's own choice.
+    qos.wire_protocol().participant_id = -1;
+    participant_ = factory->create_participant(domain, qos, peers_.get(), fdds::StatusMask::none());
+  }
   if (!participant_) {
     const char* s = std::getenv("MAGDOT_SECURITY");
     fail("--domain", 0, "", "cannot create a DDS participant on domain " + std::to_string(domain) +

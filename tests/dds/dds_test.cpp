@@ -381,6 +381,41 @@ TEST(Dds, AProcessATestStartsHoldsNoneOfItsSockets) {
   for (const auto& s : mine) EXPECT_EQ(r.out.find(s), std::string::npos) << s << " inherited:\n" << r.out;
 }
 
+// Fast DDS 2.9's shared memory after a crash (node.cpp,
+// choose_participant_index): a participant made after a process was killed
+// takes none of the ports that process left behind, where Fast DDS alone
+// takes the first again and can be left deaf to the peers that wrote there.
+TEST(Dds, AParticipantMadeAfterACrashTakesNoPortTheDeadOneLeft) {
+  if (!std::filesystem::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+  auto ports = [](const std::set<std::string>& entries) {  // the port segments alone
+    std::set<std::string> out;
+    for (const auto& e : entries)
+      if (e.rfind("fastrtps_port", 0) == 0 && e.find('_', 13) == std::string::npos) out.insert(e);
+    return out;
+  };
+  Node watcher("test-watcher", test_domain());
+  const test::SharedMemoryLeftovers leftovers;
+  test::Process dead(test::build_dir() + "/bin/magdot",
+                     {"echo", "magdot/skeleton", "--domain", std::to_string(test_domain())});
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (watcher.peers().report(kSkeletonTopic, 0).find("magdot-echo") == std::string::npos &&
+         std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(milliseconds(20));
+  ASSERT_NE(watcher.peers().report(kSkeletonTopic, 0).find("magdot-echo"), std::string::npos)
+      << "magdot echo was not seen on the domain";
+  dead.signal(SIGKILL);
+  dead.finish(false, 60);
+  const std::set<std::string> left = ports(leftovers.since());
+  ASSERT_FALSE(left.empty()) << "the killed process left no shared-memory port behind";
+  const std::set<std::string> before = test::shared_memory_entries();
+  Node after("test-after-crash", test_domain());
+  std::set<std::string> made;
+  for (const auto& e : ports(test::shared_memory_entries()))
+    if (!before.count(e)) made.insert(e);
+  EXPECT_EQ(made.size(), 1u) << "the participant made after the crash took the port the dead one left ("
+                             << *left.begin() << "), or none";
+}
+
 // A wait for readers that fails says what the participant saw: no one,
 // then a reader of the topic that asks for more than the writer offers
 // (the latched durability of a stream: discovered, never matched).

@@ -2,8 +2,9 @@
 // later, with the elbow replayed in real time. The stage after it counts
 // what was lost while it was down, the output resumes soon after the
 // restart, and every angle that does come equals `magdot replay`'s. Every
-// participant of a run is on UDP alone (MAGDOT_TRANSPORT=udp), as a
-// deployment that restarts its services must be (docs/services.md).
+// participant of a run is on UDP alone (MAGDOT_TRANSPORT=udp), as the
+// containers are; the calibration's and the body model's faults also with
+// shared memory beside UDP (Fast DDS's default, docs/services.md).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -139,8 +140,9 @@ const std::vector<std::string> kBodyStages{"body_model", "tracking", "calibratio
 
 using AngleRun = FaultRun<msg::JointAngles>;
 
-AngleRun elbow_with_fault(const std::string& victim) {
-  const EnvForScope udp("MAGDOT_TRANSPORT", "udp");
+// `transport`: MAGDOT_TRANSPORT for every participant of the run.
+AngleRun elbow_with_fault(const std::string& victim, const std::string& transport = "udp") {
+  const EnvForScope in_use("MAGDOT_TRANSPORT", transport);
   return run_with_fault<msg::JointAnglesPubSubType>(elbow(), kElbowStages, dds::kJointAnglesTopic, victim, 150);
 }
 
@@ -189,8 +191,8 @@ double discovery_s(const FaultRun<Sample>& run) {
 
 // Calibration killed: tracking counts the frames it never got as gaps in
 // the acquisition's numbers, to the frame.
-TEST(Faults, KilledCalibrationIsCountedByTracking) {
-  const AngleRun run = elbow_with_fault("calibration");
+void killed_calibration_is_counted(const std::string& transport) {
+  const AngleRun run = elbow_with_fault("calibration", transport);
   const long published = count_in(run.log.at("acquisition"), "acquisition", "published");
   const long received = count_in(run.log.at("tracking"), "tracking", "received");
   const long gap = count_in(run.log.at("tracking"), "tracking", "lost.gap");
@@ -205,6 +207,16 @@ TEST(Faults, KilledCalibrationIsCountedByTracking) {
               published - received, gap, discovery_s(run), resumed);
   EXPECT_LT(resumed, kResumeHolds_s);
   EXPECT_EQ(count_in(run.log.at("tracking"), "tracking", "unaccounted"), 0) << run.log.at("tracking");
+}
+
+TEST(Faults, KilledCalibrationIsCountedByTracking) { killed_calibration_is_counted("udp"); }
+
+// With shared memory (the suite's profile, Fast DDS's default): the
+// restarted calibration starts past the port its predecessor left, as the
+// body model below.
+TEST(Faults, KilledCalibrationOverSharedMemoryIsCountedByTracking) {
+  const SharedMemoryLeftovers leftovers;
+  killed_calibration_is_counted("");
 }
 
 // Acquisition killed: the restarted one continues its stream after the last
@@ -358,15 +370,16 @@ void killed_body_model_is_counted(const std::string& transport) {
 // Over UDP alone.
 TEST(Faults, KilledBodyModelIsCountedByItsSkeletonsNumbers) { killed_body_model_is_counted("udp"); }
 
-// Fast DDS 2.9's bug, with shared memory (the suite's profile, Fast DDS's
-// default): in about one run in six, the restarted service finds its
-// predecessor's shared-memory port dead ("Port N Zombie. Reset the port",
-// with MAGDOT_DDS_LOG=warning) and makes it anew, while the peer before it
-// (tracking) has made that port anew already on its own, after its
-// watchdog took the old one for dead; tracking goes on writing into the
-// port it made, which no one reads, and the new body model gets nothing,
-// ever. Outside the suite: `ctest -L known-hang` (tests/CMakeLists.txt).
-TEST(Faults, DISABLED_KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers) {
+// With shared memory (the suite's profile, Fast DDS's default). Fast DDS
+// 2.9 alone starts the restarted body model on its predecessor's port:
+// in about one run in six it found that port dead and made it anew while
+// tracking, whose watchdog had taken it for dead too, had already made it
+// anew on its own and went on writing into that one, which no one read;
+// the new body model got nothing, ever. A node now starts past the ports a
+// dead process left (node.cpp, choose_participant_index;
+// Dds.AParticipantMadeAfterACrashTakesNoPortTheDeadOneLeft).
+TEST(Faults, KilledBodyModelOverSharedMemoryIsCountedByItsSkeletonsNumbers) {
+  const SharedMemoryLeftovers leftovers;
   killed_body_model_is_counted("");
 }
 

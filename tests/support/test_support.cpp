@@ -265,6 +265,26 @@ EnvForScope::EnvForScope(std::string name, const std::optional<std::string>& val
 
 EnvForScope::~EnvForScope() { put_env(name_, before_); }
 
+std::set<std::string> shared_memory_entries() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec))
+    if (e.path().filename().string().find("fastrtps_") != std::string::npos) out.insert(e.path().filename());
+  return out;
+}
+
+std::set<std::string> SharedMemoryLeftovers::since() const {
+  std::set<std::string> out;
+  for (const auto& e : shared_memory_entries())
+    if (!before_.count(e)) out.insert(e);
+  return out;
+}
+
+SharedMemoryLeftovers::~SharedMemoryLeftovers() {
+  std::error_code ec;
+  for (const auto& e : since()) fs::remove("/dev/shm/" + e, ec);
+}
+
 RunResult sh(const std::string& command, int deadline_s) {
   return Process("/bin/sh", {"-c", command}).finish(false, deadline_s);
 }

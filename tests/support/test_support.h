@@ -2,6 +2,7 @@
 // Small helpers shared by the tests: scratch files and running the magdot CLI.
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -120,6 +121,28 @@ class EnvForScope {
  private:
   std::string name_;
   std::optional<std::string> before_;
+};
+
+// What Fast DDS's shared memory holds in /dev/shm (its segments, their
+// locks and mutexes), by name.
+std::set<std::string> shared_memory_entries();
+
+// For a test that kills participants: a killed process's segments stay in
+// /dev/shm (Fast DDS removes them at a clean end only), and a writer that
+// wrote to one makes it anew, for no one. At the end of the scope, once
+// the test's processes are gone, what came into /dev/shm during it is
+// removed (the DDS tests run one at a time: ctest's `dds` lock).
+class SharedMemoryLeftovers {
+ public:
+  SharedMemoryLeftovers() : before_(shared_memory_entries()) {}
+  ~SharedMemoryLeftovers();
+  SharedMemoryLeftovers(const SharedMemoryLeftovers&) = delete;
+  SharedMemoryLeftovers& operator=(const SharedMemoryLeftovers&) = delete;
+  // What came since the start.
+  std::set<std::string> since() const;
+
+ private:
+  std::set<std::string> before_;
 };
 
 // `command` run by /bin/sh, stopped after `deadline_s`.
