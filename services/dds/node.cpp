@@ -176,10 +176,11 @@ static void apply_transport(fdds::DomainParticipantQos& qos) {
 // Fast DDS starts every process's participant at index 0 and moves on past
 // ports that are held, so it takes a dead process's port again. A
 // participant that uses shared memory here starts at the first index whose
-// ports have no segment at all, among those its peers look for by unicast
-// (maxInitialPeersRange): a port a dead process left is not taken again
-// (until `fastdds shm clean` removes it). A profile's own participantID is
-// kept; with every such index taken, Fast DDS chooses as before.
+// ports have neither a segment nor its lock file, among those its peers look
+// for by unicast (maxInitialPeersRange): a port a dead process left is not
+// taken again (until removed while no participant runs: `fastdds shm clean`
+// leaves them). A profile's own participantID is kept; with every such
+// index taken, Fast DDS chooses as before.
 static bool uses_shared_memory(const fdds::DomainParticipantQos& qos) {
   const auto& ts = qos.transport().user_transports;
   return qos.transport().use_builtin_transports ||
@@ -202,8 +203,9 @@ static bool choose_participant_index(fdds::DomainParticipantQos& qos, int domain
   auto left_behind = [&](uint32_t index, uint16_t offset) {
     const uint32_t n = port.portBase + port.domainIDGain * static_cast<uint32_t>(domain) + offset +
                        port.participantIDGain * index;
+    const std::string segment = "/dev/shm/fastrtps_port" + std::to_string(n);
     std::error_code ec;
-    return std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(n), ec);
+    return std::filesystem::exists(segment, ec) || std::filesystem::exists(segment + "_el", ec);
   };
   for (uint32_t i = 0; i < range; ++i)
     if (!left_behind(i, port.offsetd1) && !left_behind(i, port.offsetd3)) {
