@@ -264,6 +264,14 @@ std::vector<int> udp_receive_buffers() {
   return out;
 }
 
+// The most Linux grants a socket's receive buffer (net.core.rmem_max; 0
+// when unread).
+long receive_buffer_limit() {
+  long bytes = 0;
+  std::ifstream("/proc/sys/net/core/rmem_max") >> bytes;
+  return bytes;
+}
+
 // Every UDP transport of a profile (here the suite's, shared memory taken
 // out) asks for kUdpReceiveBufferBytes, and its receiving sockets get them,
 // up to net.core.rmem_max: at Linux's default a reader of every stream overflowed.
@@ -276,8 +284,7 @@ TEST(Dds, UdpSocketsGetTheReceiveBufferTheBodyNeeds) {
   ASSERT_EQ(t.udp, 1);
   ASSERT_EQ(t.shm + t.other, 0);
   EXPECT_EQ(t.udp_receive_buffer, kUdpReceiveBufferBytes);
-  long rmem_max = 0;
-  std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  const long rmem_max = receive_buffer_limit();
   ASSERT_GT(rmem_max, 0);
   const int granted = 2 * static_cast<int>(std::min<long>(kUdpReceiveBufferBytes, rmem_max));
   const std::vector<int> after = udp_receive_buffers();
@@ -328,8 +335,7 @@ TEST(DdsPeers, AHandshakeLeftPendingIsToldOnceAfterItsTime) {
 // Linux holds a socket's receive buffer to net.core.rmem_max without a
 // word: a participant whose UDP transports ask for more says so, once.
 TEST(Dds, AReceiveBufferHeldBelowWhatWasAskedIsNamed) {
-  long rmem_max = 0;
-  std::ifstream("/proc/sys/net/core/rmem_max") >> rmem_max;
+  const long rmem_max = receive_buffer_limit();
   ASSERT_GT(rmem_max, 0);
   auto echo_err = [](const std::string& profile) {
     const test::EnvForScope p("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str());
