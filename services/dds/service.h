@@ -2,9 +2,12 @@
 // What every service main shares: the common options, error handling with
 // one-line reasons and exit codes like the magdot tool's, and the signals.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <functional>
 #include <string>
+
+#include "dds/status.h"
 
 namespace magdot::dds {
 
@@ -34,8 +37,17 @@ void add_security_option(CLI::App& app);
 template <typename W>
 void wait_for_subscribers(const W& writer, const ServiceOptions& o, const std::string& topic) {
   if (o.wait_subscribers <= 0) return;
-  if (!writer.wait_for_readers(o.wait_subscribers, std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000))))
-    throw_wait_failed(o, topic, writer.node().peers().report(topic, writer.matched()));
+  using Clock = std::chrono::steady_clock;
+  const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000));
+  // A second at a time, so that a handshake that stalls is told while the
+  // service waits for the readers it keeps away.
+  for (;;) {
+    const auto slice = std::min<Clock::duration>(std::chrono::seconds(1), std::max<Clock::duration>(end - Clock::now(), {}));
+    if (writer.wait_for_readers(o.wait_subscribers, std::chrono::duration_cast<std::chrono::milliseconds>(slice))) return;
+    if (stop_requested() || Clock::now() >= end)
+      throw_wait_failed(o, topic, writer.node().peers().report(topic, writer.matched()));
+    tell_stalled_handshakes(writer.node());
+  }
 }
 
 // Parses, installs the signal handlers and runs `body`; returns the exit

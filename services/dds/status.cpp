@@ -61,8 +61,11 @@ void StatusReporter::tick(const Counters& c) {
   const auto now = std::chrono::steady_clock::now();
   if (now - last_ < std::chrono::seconds(1)) return;
   publish(c);
-  const Node& node = writer_.node();
-  for (const std::string& peer : node.peers().stalled_handshakes(now, kHandshakeStall))
+  tell_stalled_handshakes(writer_.node());
+}
+
+void tell_stalled_handshakes(const Node& node) {
+  for (const std::string& peer : node.peers().stalled_handshakes(std::chrono::steady_clock::now(), kHandshakeStall))
     std::fprintf(stderr,
                  "%s: the DDS Security handshake with %s has not finished after %lld s: no data flows between "
                  "them (restart one of the two: docs/security.md)\n",

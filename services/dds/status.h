@@ -87,6 +87,10 @@ void count_latency(Counters& c, const Reader<PubSub>& in) {
 // A DDS Security handshake still unfinished this long after its peer was
 // seen is told on stderr: authentication takes well under a second here.
 inline constexpr std::chrono::seconds kHandshakeStall{10};
+// Tells on stderr, once each, of the node's peers whose handshake has not
+// finished kHandshakeStall after they were seen (StatusReporter::tick, and
+// a wait for readers, every second).
+void tell_stalled_handshakes(const Node& node);
 
 class StatusReporter {
  public:
