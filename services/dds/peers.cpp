@@ -46,6 +46,11 @@ void Peers::on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
     readers.insert(guid);
 }
 
+std::string Peers::name_of(const std::string& prefix, const Participant& p) {
+  // An authentication failed before discovery reported it: no name known.
+  return p.name.empty() ? "participant " + prefix : p.name;
+}
+
 std::vector<std::string> Peers::stalled_handshakes(std::chrono::steady_clock::time_point now,
                                                    std::chrono::steady_clock::duration after) const {
   std::vector<std::string> out;
@@ -54,7 +59,7 @@ std::vector<std::string> Peers::stalled_handshakes(std::chrono::steady_clock::ti
   for (auto& [prefix, p] : participants_)
     if (p.present && p.auth == Auth::kNone && !p.stall_told && now - p.seen >= after) {
       p.stall_told = true;
-      out.push_back(p.name.empty() ? "participant " + prefix : p.name);
+      out.push_back(name_of(prefix, p));
     }
   return out;
 }
@@ -63,8 +68,7 @@ std::string Peers::report(const std::string& topic, int matched) const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::string seen;
   for (const auto& [prefix, p] : participants_) {
-    // An authentication failed before discovery reported it: no name known.
-    std::string entry = p.name.empty() ? "participant " + prefix : p.name;
+    std::string entry = name_of(prefix, p);
     if (!p.present)
       entry += " (gone)";
     else if (p.auth == Auth::kRefused)

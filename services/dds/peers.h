@@ -48,6 +48,8 @@ class Peers : public eprosima::fastdds::dds::DomainParticipantListener {
     std::chrono::steady_clock::time_point seen = std::chrono::steady_clock::now();
     bool stall_told = false;
   };
+  // Its name, or its GUID prefix when none is known.
+  static std::string name_of(const std::string& prefix, const Participant& p);
   const bool secured_;
   mutable std::mutex mutex_;
   mutable std::map<std::string, Participant> participants_;  // by GUID prefix

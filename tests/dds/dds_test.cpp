@@ -387,6 +387,17 @@ TEST(Dds, AProcessATestStartsHoldsNoneOfItsSockets) {
   for (const auto& s : mine) EXPECT_EQ(r.out.find(s), std::string::npos) << s << " inherited:\n" << r.out;
 }
 
+// Waits until what `node` has seen of the others (Peers::report, for
+// `topic`) holds `text`; false after 60 s.
+bool report_comes_to(const Node& node, const std::string& topic, const std::string& text) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (node.peers().report(topic, 0).find(text) == std::string::npos) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  return true;
+}
+
 // Fast DDS 2.9's shared memory after a crash (node.cpp,
 // choose_participant_index): a participant made after a process was killed
 // takes none of the ports that process left behind, where Fast DDS alone
@@ -403,12 +414,7 @@ TEST(Dds, AParticipantMadeAfterACrashTakesNoPortTheDeadOneLeft) {
   const test::SharedMemoryLeftovers leftovers;
   test::Process dead(test::build_dir() + "/bin/magdot",
                      {"echo", "magdot/skeleton", "--domain", std::to_string(test_domain())});
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (watcher.peers().report(kSkeletonTopic, 0).find("magdot-echo") == std::string::npos &&
-         std::chrono::steady_clock::now() < end)
-    std::this_thread::sleep_for(milliseconds(20));
-  ASSERT_NE(watcher.peers().report(kSkeletonTopic, 0).find("magdot-echo"), std::string::npos)
-      << "magdot echo was not seen on the domain";
+  ASSERT_TRUE(report_comes_to(watcher, kSkeletonTopic, "magdot-echo")) << "magdot echo was not seen on the domain";
   dead.signal(SIGKILL);
   dead.finish(false, 60);
   const std::set<std::string> left = ports(leftovers.since());
@@ -443,10 +449,7 @@ TEST(Dds, AFailedWaitForReadersSaysWhatItSaw) {
   EXPECT_NE(alone.find("no other participant seen"), std::string::npos) << alone;
   Node b("test-demanding-reader", test_domain());
   Reader<msg::UnitFramePubSubType> r(b, kRawTopic, Durability::kLatched);
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (a.peers().report(kRawTopic, 0).find("discovered: 1") == std::string::npos &&
-         std::chrono::steady_clock::now() < end)
-    std::this_thread::sleep_for(milliseconds(20));
+  report_comes_to(a, kRawTopic, "discovered: 1");
   const std::string why = reason();
   EXPECT_NE(why.find("fewer than 1 readers of magdot/raw"), std::string::npos) << why;
   EXPECT_NE(why.find("participants seen: test-demanding-reader;"), std::string::npos) << why;
