@@ -63,7 +63,7 @@ add_test(NAME AccuracyTableScript
           bash ${PROJECT_SOURCE_DIR}/scripts/accuracy.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(AccuracyTableScript PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "\\| knee_gait \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| 1\\.[01][0-9] \\|")
-magdot_test(dds_test SOURCES dds/dds_test.cpp dds/health_test.cpp LIBS magdot_dds DDS)
+magdot_test(dds_test SOURCES dds/dds_test.cpp dds/health_test.cpp dds/thread_id_test.cpp LIBS magdot_dds DDS)
 add_dependencies(dds_test magdot)
 magdot_test(service_nodes_test SOURCES dds/service_nodes_test.cpp
   LIBS magdot_calibration_node magdot_tracking_node magdot_body_model_node magdot_acquisition DDS)

@@ -1,4 +1,5 @@
 #include "dds/node.h"
+#include "dds/thread_id.h"
 
 #include <algorithm>
 #include <csignal>
@@ -261,6 +262,7 @@ std::string security_hint(const std::string& what) {
 void flush_middleware_log() { eprosima::fastdds::dds::Log::Flush(); }
 
 Node::Node(const std::string& name, int domain) : name_(name) {
+  cache_thread_ids();
   take_middleware_log(name);
   // The default QoS, which a profiles file (FASTRTPS_DEFAULT_PROFILES_FILE,
   // or DEFAULT_FASTRTPS_PROFILES.xml in the working directory) sets.
