@@ -132,9 +132,10 @@ static void apply_liveliness_defaults(fdds::DomainParticipantQos& qos) {
   auto& d = qos.wire_protocol().builtin.discovery_config;
   const eprosima::fastrtps::rtps::DiscoverySettings library_default;
   // A participant that dies unannounced (SIGKILL) holds its writers'
-  // histories until its lease ends: 20 s by default. Ours end in 3 s, so a
-  // dead reader stops holding back the stream soon; a profile that sets
-  // other values keeps them.
+  // histories until its lease ends: 20 s by default. Ours end after
+  // kLeaseDuration, three announcement periods, so a dead reader stops
+  // holding back the stream soon; a profile that sets other values keeps
+  // them.
   if (d.leaseDuration == library_default.leaseDuration &&
       d.leaseDuration_announcementperiod == library_default.leaseDuration_announcementperiod) {
     d.leaseDuration = eprosima::fastrtps::Duration_t(kLeaseDuration.count() / 1000.0);

@@ -138,19 +138,21 @@ TEST(Dds, CloseCountsWhatNoReaderAcknowledged) {
   f.readings().resize(10);
   ASSERT_TRUE(w.write(f));
   ASSERT_TRUE(w.flush(milliseconds(20000)));  // an answering reader acknowledges
-  // All of this within the stopped reader's lease (kLeaseDuration), after
-  // which it would be taken for dead and unmatched.
+  // All of this within the stopped reader's lease (kLeaseDuration, 1 s at
+  // the least after its last announcement), after which it would be taken
+  // for dead and unmatched: about 0.3 s.
   ASSERT_TRUE(echo.pause());
   // The history holds kStreamDepth unacknowledged samples of an instance;
   // beyond that a write waits its patience, then gives the sample up, counted.
-  w.set_patience(milliseconds(300));
+  constexpr milliseconds kPatience{150};
+  w.set_patience(kPatience);
   for (int i = 0; i < kStreamDepth; ++i) EXPECT_TRUE(w.write(f)) << i;
   const auto t_write = std::chrono::steady_clock::now();
   EXPECT_FALSE(w.write(f));
-  EXPECT_GE(std::chrono::steady_clock::now() - t_write, milliseconds(300));
+  EXPECT_GE(std::chrono::steady_clock::now() - t_write, kPatience);
   EXPECT_EQ(w.unsent(), 1);
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(w.close(milliseconds(300)), kStreamDepth);
+  EXPECT_EQ(w.close(kPatience), kStreamDepth);
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(3));
   echo.signal(SIGCONT);
   EXPECT_EQ(echo.finish(true).exit_code, 0);
@@ -174,8 +176,9 @@ TEST(Dds, ProfileFileSetsTheParticipant) {
 
 TEST(Dds, WithoutAProfileTheProjectLeaseApplies) {
   Node n("test-default", test_domain());
-  EXPECT_EQ(n.participant()->get_qos().wire_protocol().builtin.discovery_config.leaseDuration.seconds,
-            kLeaseDuration.count() / 1000);
+  const auto& d = n.participant()->get_qos().wire_protocol().builtin.discovery_config;
+  EXPECT_DOUBLE_EQ(d.leaseDuration.to_ns() * 1e-6, static_cast<double>(kLeaseDuration.count()));
+  EXPECT_NEAR(d.leaseDuration_announcementperiod.to_ns() * 1e-6, kLeaseDuration.count() / 3.0, 1e-3);
 }
 
 // The transports a node's participant was given.

@@ -252,15 +252,24 @@ TEST(Faults, KilledTrackingRejoinsMidStream) {
   const long missing = check_against_replay(run);
   EXPECT_GT(missing, 10);
   // The recorder after tracking counts them by their frames' numbers, less
-  // the frames that gave no angle in an undisturbed run.
-  EXPECT_NEAR(count_in(run.log.at("echo"), "echo", "missing") - count_in(run.log.at("tracking"), "tracking", "lost.unpaired") -
+  // the frames that gave no angle in an undisturbed run, against what the
+  // recorder itself wrote: two readers may lose different samples of the
+  // dead writer's last burst (a reader with a hole in it that the dead
+  // writer never repaired loses what it held after the hole).
+  std::set<std::pair<std::string, long long>> recorded;
+  for (const auto& r : read_angles(run.recorded)) recorded.insert({r.joint, dds::to_stamp_ns(r.t_s) / 1000});
+  long recorded_missing = 0;
+  for (const auto& r : read_angles(elbow().replay))
+    recorded_missing += !recorded.count({r.joint, dds::to_stamp_ns(r.t_s) / 1000});
+  const long counted = count_in(run.log.at("echo"), "echo", "missing");
+  EXPECT_NEAR(counted - count_in(run.log.at("tracking"), "tracking", "lost.unpaired") -
                   count_in(run.log.at("tracking"), "tracking", "lost.unsolved"),
-              missing, 2)
+              recorded_missing, 2)
       << run.log.at("echo") << run.log.at("tracking");
   const double resumed = resume_s(run);
-  std::printf("tracking killed: %ld angles missing, counted by the recorder as %ld; discovered %.2f s after the restart, "
-              "output resumed %.2f s after that\n",
-              missing, count_in(run.log.at("echo"), "echo", "missing"), discovery_s(run), resumed);
+  std::printf("tracking killed: %ld angles missing at the recorder (%ld at the test's reader), counted by the recorder "
+              "as %ld; discovered %.2f s after the restart, output resumed %.2f s after that\n",
+              recorded_missing, missing, counted, discovery_s(run), resumed);
   EXPECT_LT(resumed, kResumeHolds_s);
   EXPECT_EQ(count_in(run.log.at("tracking"), "tracking", "unaccounted"), 0) << run.log.at("tracking");
   EXPECT_EQ(count_in(run.log.at("calibration"), "calibration", "unaccounted"), 0) << run.log.at("calibration");
