@@ -22,6 +22,7 @@
 // 1, 2, 4, 8 kHz, to find where the pipeline saturates: the angles that did
 // not come, and the latency growing as queues fill.
 // BM_LiveBodyUdp: the body over UDP alone.
+// BM_LiveBodyOneCpu: the body with every service on one CPU (taskset -c).
 // The subscribers here add one reader to each writer (a shared-memory copy
 // each); a deployment without them saves that.
 #include <benchmark/benchmark.h>
@@ -174,9 +175,10 @@ const magdot::test::CalibratedSession& session(const std::string& name, const st
 // Frame time at the start of a session left out of the latencies.
 constexpr double kStart_s = 2.0;
 
-// Runs the services on `s` played at `speed`, and reports.
+// Runs the services on `s` played at `speed`, and reports. `cpu`: the one
+// CPU every service runs on (taskset -c), else wherever the kernel puts them.
 void run_live(benchmark::State& state, const magdot::test::CalibratedSession& s, double rate_hz, double speed,
-              double duration_s) {
+              double duration_s, const std::string& cpu = "") {
   const magdot::Rig rig = magdot::load_rig(s.rig);
   const std::string domain = std::to_string(150 + ::getpid() % 40);
   ::setenv("MAGDOT_DOMAIN", domain.c_str(), 1);
@@ -194,7 +196,9 @@ void run_live(benchmark::State& state, const magdot::test::CalibratedSession& s,
     const std::string bin = magdot::test::build_dir() + "/bin/";
     auto start = [&](const std::string& program, std::vector<std::string> args, const char* readers) {
       args.insert(args.end(), {"--wait-subscribers", readers, "--wait-timeout", "60"});
-      return std::make_unique<Process>(bin + program, args);
+      if (cpu.empty()) return std::make_unique<Process>(bin + program, args);
+      args.insert(args.begin(), {"-c", cpu, bin + program});  // taskset execs the service: the same pid
+      return std::make_unique<Process>("/usr/bin/taskset", args);
     };
     auto body_model = start("magdot-body-model", {"--rig", s.rig}, "1");
     auto tracking = start("magdot-tracking", {"--rig", s.rig, "--reorder-window", "0"}, "2");
@@ -299,6 +303,14 @@ const magdot::test::CalibratedSession& body_session() {
 
 void BM_LiveBody(benchmark::State& state) { run_live(state, body_session(), 200, 1, 20); }
 BENCHMARK(BM_LiveBody)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+
+// The same with the four services on one CPU, the last (this program's
+// readers wherever the kernel puts them): a sample's reader woken on the
+// writer's CPU costs this virtual machine no interrupt between CPUs.
+void BM_LiveBodyOneCpu(benchmark::State& state) {
+  run_live(state, body_session(), 200, 1, 20, std::to_string(std::thread::hardware_concurrency() - 1));
+}
+BENCHMARK(BM_LiveBodyOneCpu)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 // The same over UDP alone (MAGDOT_TRANSPORT=udp, as a deployment that
 // restarts its services runs), for every participant of the run.

@@ -69,6 +69,10 @@ udp=BM_LiveBodyUdp/iterations:1/real_time
 printf '  %-58s %s / %s us, services %s %% of a core\n' "live body over UDP alone: frame to angle / skeleton p99" \
   "$(g "$(value live_bench $udp frame_to_angle_p99_us)")" "$(g "$(value live_bench $udp frame_to_skeleton_p99_us)")" \
   "$(g "$(value live_bench $udp cpu_all_services_pct)")"
+one=BM_LiveBodyOneCpu/iterations:1/real_time
+printf '  %-58s %s / %s us, services %s %% of a core\n' "live body, services on one CPU: frame to angle / skeleton p99" \
+  "$(g "$(value live_bench $one frame_to_angle_p99_us)")" "$(g "$(value live_bench $one frame_to_skeleton_p99_us)")" \
+  "$(g "$(value live_bench $one cpu_all_services_pct)")"
 for speed in 5 10 20 40; do
   e=BM_LiveElbow/$speed/iterations:1/real_time
   printf '  %-58s %s / %s us, services %s %% of a core\n' "live elbow at $((200 * speed)) Hz: frame to angle p50 / p99" \
