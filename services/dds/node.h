@@ -73,8 +73,8 @@ inline constexpr uint32_t kUdpReceiveBufferBytes = 4u << 20;
 // dead and its endpoints unmatched (unless a profile sets other values).
 // Until then a writer holds its samples for a dead reader: at 2 s the
 // first output after a stage's crash and restart a second later came
-// 0.82-0.92 s after its rediscovery, at 1.5 s 0.22-0.79 s beside two busy
-// loops (docs/services.md, "Faults and restarts").
+// 0.82-0.92 s after its rediscovery, at 1.5 s 0.07-0.79 s, with busy loops
+// beside it too (docs/services.md, "Faults and restarts").
 inline constexpr std::chrono::milliseconds kLeaseDuration{1500};
 
 // Fast DDS drops a sample larger than the reader's payload (one beyond the
