@@ -30,10 +30,10 @@ SyscallFunction libc_syscall() {
 // executable's symbols come first), Fast DDS's among them.
 extern "C" long syscall(long number, ...) {
   if (number == SYS_gettid) {
-    const unsigned generation = g_generation.load(std::memory_order_relaxed);
-    if (t_generation != generation) {
-      t_tid = ::gettid();  // the C library's wrapper: a system call of its own
-      t_generation = generation;
+    if (t_generation != g_generation.load(std::memory_order_relaxed)) {
+      magdot::dds::cache_thread_ids();  // the fork handler first: no copy outlives a fork
+      t_tid = ::gettid();               // the C library's wrapper: a system call of its own
+      t_generation = g_generation.load(std::memory_order_relaxed);
     }
     return t_tid;
   }

@@ -8,7 +8,9 @@
 // other syscall() goes to the C library's as before.
 namespace magdot::dds {
 
-// Makes sure the per-thread copy is in place (every Node calls it).
+// Registers the fork handler that renews the copies (every Node calls it,
+// which also links the copy into every program with a participant; the
+// first copy made registers it too).
 void cache_thread_ids();
 
 }  // namespace magdot::dds

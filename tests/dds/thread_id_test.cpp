@@ -38,8 +38,9 @@ TEST(ThreadId, EachThreadGetsItsOwnId) {
   EXPECT_EQ(ids.size(), static_cast<size_t>(kThreads + 1));
 }
 
+// With no Node made first (each test is a process of its own under ctest):
+// the first copy registers the fork handler.
 TEST(ThreadId, AForkedChildGetsItsNewId) {
-  cache_thread_ids();
   const long parent = ::syscall(SYS_gettid);
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
