@@ -133,13 +133,12 @@ static void apply_liveliness_defaults(fdds::DomainParticipantQos& qos) {
   const eprosima::fastrtps::rtps::DiscoverySettings library_default;
   // A participant that dies unannounced (SIGKILL) holds its writers'
   // histories until its lease ends: 20 s by default. Ours end after
-  // kLeaseDuration, three announcement periods, so a dead reader stops
-  // holding back the stream soon; a profile that sets other values keeps
-  // them.
+  // kLeaseDuration, so a dead reader stops holding back the stream soon; a
+  // profile that sets other values keeps them.
   if (d.leaseDuration == library_default.leaseDuration &&
       d.leaseDuration_announcementperiod == library_default.leaseDuration_announcementperiod) {
     d.leaseDuration = eprosima::fastrtps::Duration_t(kLeaseDuration.count() / 1000.0);
-    d.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(kLeaseDuration.count() / 3000.0);
+    d.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(kAnnouncementPeriod.count() / 1000.0);
   }
 }
 

@@ -76,6 +76,8 @@ inline constexpr uint32_t kUdpReceiveBufferBytes = 4u << 20;
 // 0.82-0.92 s after its rediscovery, at 1.5 s 0.07-0.79 s, with busy loops
 // beside it too (docs/services.md, "Faults and restarts").
 inline constexpr std::chrono::milliseconds kLeaseDuration{1500};
+// How often a participant announces itself: three times a lease.
+inline constexpr std::chrono::milliseconds kAnnouncementPeriod = kLeaseDuration / 3;
 
 // Fast DDS drops a sample larger than the reader's payload (one beyond the
 // IDL's bounds, from a writer with laxer types) with a line in its log and

@@ -178,7 +178,7 @@ TEST(Dds, WithoutAProfileTheProjectLeaseApplies) {
   Node n("test-default", test_domain());
   const auto& d = n.participant()->get_qos().wire_protocol().builtin.discovery_config;
   EXPECT_DOUBLE_EQ(d.leaseDuration.to_ns() * 1e-6, static_cast<double>(kLeaseDuration.count()));
-  EXPECT_NEAR(d.leaseDuration_announcementperiod.to_ns() * 1e-6, kLeaseDuration.count() / 3.0, 1e-3);
+  EXPECT_DOUBLE_EQ(d.leaseDuration_announcementperiod.to_ns() * 1e-6, static_cast<double>(kAnnouncementPeriod.count()));
 }
 
 // The transports a node's participant was given.

@@ -146,11 +146,16 @@ AngleRun elbow_with_fault(const std::string& victim, const std::string& transpor
   return run_with_fault<msg::JointAnglesPubSubType>(elbow(), kElbowStages, dds::kJointAnglesTopic, victim, 150);
 }
 
+// An angle by its joint and its frame's stamp to the µs (the CSVs' own
+// precision).
+using AngleKey = std::pair<std::string, long long>;
+AngleKey key_of(const AngleRow& r) { return {r.joint, dds::to_stamp_ns(r.t_s) / 1000}; }
+
 // What came equals replay at the same stamps; returns how many of replay's
 // angles never came.
 long check_against_replay(const AngleRun& run) {
-  std::map<std::pair<std::string, long long>, double> want;
-  for (const auto& r : read_angles(elbow().replay)) want[{r.joint, dds::to_stamp_ns(r.t_s) / 1000}] = r.theta_deg;
+  std::map<AngleKey, double> want;
+  for (const auto& r : read_angles(elbow().replay)) want[key_of(r)] = r.theta_deg;
   long matched = 0;
   double worst = 0;
   for (const auto& a : run.arrivals) {
@@ -256,11 +261,10 @@ TEST(Faults, KilledTrackingRejoinsMidStream) {
   // recorder itself wrote: two readers may lose different samples of the
   // dead writer's last burst (a reader with a hole in it that the dead
   // writer never repaired loses what it held after the hole).
-  std::set<std::pair<std::string, long long>> recorded;
-  for (const auto& r : read_angles(run.recorded)) recorded.insert({r.joint, dds::to_stamp_ns(r.t_s) / 1000});
+  std::set<AngleKey> recorded;
+  for (const auto& r : read_angles(run.recorded)) recorded.insert(key_of(r));
   long recorded_missing = 0;
-  for (const auto& r : read_angles(elbow().replay))
-    recorded_missing += !recorded.count({r.joint, dds::to_stamp_ns(r.t_s) / 1000});
+  for (const auto& r : read_angles(elbow().replay)) recorded_missing += !recorded.count(key_of(r));
   const long counted = count_in(run.log.at("echo"), "echo", "missing");
   EXPECT_NEAR(counted - count_in(run.log.at("tracking"), "tracking", "lost.unpaired") -
                   count_in(run.log.at("tracking"), "tracking", "lost.unsolved"),
