@@ -79,14 +79,17 @@ done
 # Beyond the per-frame bound: each joint calibrated from a free motion
 # (the first 15 s, or the whole session where they do not excite it),
 # then the joint model per frame and through the motion filters.
-# rig scenario joint calibration-window
+# rig scenario joint calibration-window magnets (rig: the rig's; fit: --fit-magnets)
 beyond=(
-  "elbow elbow_sweep elbow 15"
-  "knee knee_gait knee 15"
-  "shoulder shoulder_random shoulder -"
-  "elbow elbow_sweep_real elbow 15"
-  "knee knee_gait_real knee 15"
-  "shoulder shoulder_random_real shoulder 15"
+  "elbow elbow_sweep elbow 15 rig"
+  "knee knee_gait knee 15 rig"
+  "shoulder shoulder_random shoulder - rig"
+  "elbow elbow_sweep_real elbow 15 rig"
+  "knee knee_gait_real knee 15 rig"
+  "shoulder shoulder_random_real shoulder 15 rig"
+  "elbow elbow_sweep_real elbow 15 fit"
+  "knee knee_gait_real knee 15 fit"
+  "shoulder shoulder_random_real shoulder 15 fit"
 )
 bound_of() {  # crlb output → "theta[/phi]" RMS bound
   awk 'NR == 2 {printf "%.3f", $3; if ($5 != "-") printf "/%.3f", $5}' "$1"
@@ -111,22 +114,24 @@ ratio() {  # "a[/b]" over "c[/d]"
   echo "solve (free), the joint's kinematics known (joint), and with one field (joint+field);"
   echo "the filters' own bound is \`crlb --model joint+field --smooth ... --motion-noise Q\`"
   echo "with replay's Q. The \`_real\` scenarios draw each magnet within its tolerances (3 %"
-  echo "moment, 2° direction, 0.3 mm position); the tracker still assumes the rig's magnets."
+  echo "moment, 2° direction, 0.3 mm position); the tracker assumes the rig's magnets, or, in the"
+  echo "rows marked \"magnets fitted\", those \`calibrate joint --fit-magnets\` found in the same 15 s."
   echo
   echo "| scenario | free bound | free | joint bound | joint+field bound | joint model | causal (bound) | full (bound) | causal / free bound | full / free bound | within 2σ: joint, causal, full |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
 } >> "$out.tmp"
 for c in "${beyond[@]}"; do
-  read -r rig sc joint win <<<"$c"
-  r="$root/config/rigs/$rig.yaml"; s="$root/config/scenarios/$sc.yaml"; d="$work/beyond-$sc"
-  echo "==> beyond: $sc" >&2
+  read -r rig sc joint win magnets <<<"$c"
+  r="$root/config/rigs/$rig.yaml"; s="$root/config/scenarios/$sc.yaml"; d="$work/beyond-$sc-$magnets"
+  fit=(); name=$sc; [ "$magnets" = fit ] && fit=(--fit-magnets) && name="$sc, magnets fitted"
+  echo "==> beyond: $name" >&2
   "$magdot" simulate --rig "$r" --scenario "$s" --out "$d" >/dev/null
   "$magdot" calibrate thermal --rig "$r" --input "$d/thermal.csv" --out "$d/cal.yaml" >/dev/null
   "$magdot" calibrate iron --rig "$r" --input "$d/iron.csv" --cal "$d/cal.yaml" --out "$d/cal.yaml" >/dev/null
   "$magdot" calibrate bias --rig "$r" --input "$d/bias.csv" --cal "$d/cal.yaml" --out "$d/cal.yaml" >/dev/null
   window=(); [ "$win" != - ] && window=(--to "$win")
   "$magdot" calibrate joint --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
-    "${window[@]}" --out "$d/cal.yaml" >&2
+    "${window[@]}" "${fit[@]}" --out "$d/cal.yaml" >&2
   declare -A q=()
   for run in free:none joint:none joint:causal joint:full; do
     m=${run%%:*}; f=${run##*:}
@@ -140,7 +145,7 @@ for c in "${beyond[@]}"; do
     "$magdot" crlb --rig "$r" --scenario "$s" --model joint+field --smooth "$f" --motion-noise "${q[$f]}" > "$d/crlb-$f.txt"
   done
   fb=$(bound_of "$d/crlb-free.txt"); causal=$(rmse "$d/joint-causal.eval"); full=$(rmse "$d/joint-full.eval")
-  echo "| $sc | $fb | $(rmse "$d/free-none.eval") | $(bound_of "$d/crlb-joint.txt") | $(bound_of "$d/crlb-joint+field.txt") |" \
+  echo "| $name | $fb | $(rmse "$d/free-none.eval") | $(bound_of "$d/crlb-joint.txt") | $(bound_of "$d/crlb-joint+field.txt") |" \
        "$(rmse "$d/joint-none.eval") | $causal ($(bound_of "$d/crlb-causal.txt")) | $full ($(bound_of "$d/crlb-full.txt")) |" \
        "$(ratio "$causal" "$fb") | $(ratio "$full" "$fb") |" \
        "$(within "$d/joint-none.eval"), $(within "$d/joint-causal.eval"), $(within "$d/joint-full.eval") |" >> "$out.tmp"

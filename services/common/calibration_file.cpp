@@ -17,9 +17,10 @@ namespace {
 
 // No magnet of a unit is this strong (A·m²).
 constexpr double kMaxMoment_Am2 = 100.0;
-// A fitted magnet this far off the rig's is not the rig's magnet.
-constexpr double kMaxMagnetMomentOff = 0.3;  // relative
-constexpr double kMaxMagnetTilt_deg = 20.0;
+// A fitted magnet ten times its tolerances off the rig's is not the rig's magnet.
+constexpr double kMaxMagnetMomentOff = 10 * kMagnetMomentSigma;  // relative
+constexpr double kMaxMagnetTilt_deg = 10 * kMagnetTiltSigma_deg;
+constexpr double kMaxMagnetShift_mm = 10 * kMagnetPlacementSigma_mm;
 
 // Physical ranges of what a calibration holds: a field within the
 // MLX90393's ±50 mT, a thermal coefficient within ±5 %/°C (the sensor's is
@@ -93,6 +94,10 @@ void Calibration::check_against(const Rig& rig) const {
       fail(source, 0, "units." + id + ".magnet",
            "the fitted magnet is " + format_double(100 * (ratio - 1)) + " % and " + format_double(off_deg) +
                "° off the rig's: not the rig's magnet");
+    if (u.magnet_position_mm && !((*u.magnet_position_mm - nominal.position_mm).norm() < kMaxMagnetShift_mm))
+      fail(source, 0, "units." + id + ".magnet.position_mm",
+           "the fitted magnet is " + format_double((*u.magnet_position_mm - nominal.position_mm).norm()) +
+               " mm from the rig's: not the rig's magnet");
   }
   for (const auto& [id, m] : joint_models) {
     const Joint* j = rig.find_joint(id);
@@ -121,6 +126,7 @@ Rig Calibration::with_magnets(const Rig& rig) const {
     if (it == units.end() || !it->second.magnet_moment_Am2) continue;
     u.magnet.moment_Am2 = it->second.magnet_moment_Am2->norm();
     u.magnet.moment_dir = it->second.magnet_moment_Am2->normalized();
+    if (it->second.magnet_position_mm) u.magnet.position_mm = *it->second.magnet_position_mm;
   }
   return out;
 }
@@ -239,6 +245,10 @@ Calibration parse_calibration_document(const YAML::Node& root, const std::string
       const Eigen::Vector3d m = y.vec3(y.child(mg, "moment_Am2", mk), mk);
       if (!(m.norm() > 0 && m.norm() < kMaxMoment_Am2)) y.fail(mg["moment_Am2"], mk, "not a magnet's moment");
       u.magnet_moment_Am2 = m;
+      if (const YAML::Node p = mg["position_mm"]) {
+        const std::string pk = k + ".magnet.position_mm";
+        u.magnet_position_mm = y.vec3(p, pk);
+      }
     }
     const auto sizes = u.sensor_counts();
     for (size_t n : sizes)
@@ -263,9 +273,14 @@ std::string calibration_yaml(const Calibration& cal) {
       put(out, "    bias:\n      temp_C: %.3f\n", u.bias_temp_C);
       write_vectors(out, "field_uT", *u.bias_uT);
     }
-    if (u.magnet_moment_Am2)
-      put(out, "    magnet: {moment_Am2: [%.9g, %.9g, %.9g]}\n", u.magnet_moment_Am2->x(), u.magnet_moment_Am2->y(),
+    if (u.magnet_moment_Am2) {
+      put(out, "    magnet: {moment_Am2: [%.9g, %.9g, %.9g]", u.magnet_moment_Am2->x(), u.magnet_moment_Am2->y(),
           u.magnet_moment_Am2->z());
+      if (u.magnet_position_mm)
+        put(out, ", position_mm: [%.6g, %.6g, %.6g]", u.magnet_position_mm->x(), u.magnet_position_mm->y(),
+            u.magnet_position_mm->z());
+      out += "}\n";
+    }
     if (u.soft_iron) {
       put(out, "    iron:\n      fit_rms_pct: %.4f\n", u.iron_fit_rms_pct);
       write_vectors(out, "hard_iron_uT", u.hard_iron_uT);
@@ -344,6 +359,11 @@ std::string describe(const Calibration& cal) {
                     u.magnet_moment_Am2->normalized().x(), u.magnet_moment_Am2->normalized().y(),
                     u.magnet_moment_Am2->normalized().z());
       s += buf;
+      if (u.magnet_position_mm) {
+        std::snprintf(buf, sizeof buf, " magnet centre (%.3f, %.3f, %.3f) mm;", u.magnet_position_mm->x(),
+                      u.magnet_position_mm->y(), u.magnet_position_mm->z());
+        s += buf;
+      }
     }
     if (!u.k_per_C && !u.bias_uT && !u.soft_iron && !u.magnet_moment_Am2) s += " nothing calibrated";
     s += "\n";

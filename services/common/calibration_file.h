@@ -34,8 +34,10 @@ struct UnitCalibration {
   std::vector<Eigen::Vector3d> hard_iron_uT;
   double iron_fit_rms_pct = 0.0;  // radial residual of the fit, % of the radius
   // The unit's magnet as fitted (`calibrate joint`): its moment vector in the
-  // unit's frame (A·m²), in place of the rig's moment and direction.
+  // unit's frame (A·m²), in place of the rig's moment and direction, and its
+  // centre (mm) in place of the rig's.
   std::optional<Eigen::Vector3d> magnet_moment_Am2;
+  std::optional<Eigen::Vector3d> magnet_position_mm;
 
   // How many sensors each calibrated step covers.
   std::vector<size_t> sensor_counts() const;

@@ -25,6 +25,13 @@ struct Magnet {
   double octupole_mm2() const;  // see physics/multipole_field.h
 };
 
+// A real magnet's tolerances about the rig's (1σ): its moment's size
+// (relative, a magnet grade's spread), its direction (degrees, each way) and
+// its centre (mm, each axis: a magnet in a machined pocket).
+constexpr double kMagnetMomentSigma = 0.03;
+constexpr double kMagnetTiltSigma_deg = 2.0;
+constexpr double kMagnetPlacementSigma_mm = 0.3;
+
 struct Unit {
   std::string id;
   std::vector<Eigen::Vector3d> sensors_mm;  // index = sensor number

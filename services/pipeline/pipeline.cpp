@@ -336,6 +336,15 @@ calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibrat
   return c;
 }
 
+namespace {
+void apply_magnets(const Joint& joint, const tracking::MagnetFit& fit, calibration::Calibration& cal) {
+  for (const auto& [id, m] : {std::pair{joint.proximal, fit.proximal}, std::pair{joint.distal, fit.distal}}) {
+    cal.units[id].magnet_moment_Am2 = m.moment();
+    cal.units[id].magnet_position_mm = m.position_mm;
+  }
+}
+}  // namespace
+
 JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
                            const std::string& joint, double t0, double t1, bool magnets) {
   const Joint* j = rig.find_joint(joint);
@@ -349,12 +358,18 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
   };
   JointCalibration out;
   if (magnets) {
-    for (const std::string& u : {j->proximal, j->distal}) free.units[u].magnet_moment_Am2.reset();
+    constexpr uint32_t kMagnetDoubtful = tracking::kQualitySaturated;
+    for (const std::string& u : {j->proximal, j->distal}) {
+      free.units[u].magnet_moment_Am2.reset();
+      free.units[u].magnet_position_mm.reset();
+    }
     std::vector<tracking::PairedFrame> pairs;
     Pipeline p(rig, &free, tracking::Method::kJoint, {});
     p.on_pair([&](const Joint& jj, double t, const std::vector<tracking::WeightedReading>& a,
                   const std::vector<tracking::WeightedReading>& b, const tracking::JointEstimate& e) {
-      if (!in_window(jj, t, e)) return;
+      // Frames off the rig's magnets by their residual, or whose backgrounds
+      // disagree for it, are what the fit is for.
+      if (!(jj.id == joint && t >= t0 && t <= t1 && !(e.quality & kMagnetDoubtful) && e.sigma.observable)) return;
       pairs.push_back({a, b, e.s2_in_s1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), e.chi2_per_dof,
                        tracking::active_axes(a) + tracking::active_axes(b) - 12});
     });
@@ -362,8 +377,7 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
     calibration::check_joint_frames(*j, pairs.size(), recording);
     out.magnets = tracking::fit_magnets(*rig.find_unit(j->proximal), *rig.find_unit(j->distal), pairs,
                                         tracking::LocalizerOptions{}.field);
-    free.units[j->proximal].magnet_moment_Am2 = out.magnets->proximal.moment();
-    free.units[j->distal].magnet_moment_Am2 = out.magnets->distal.moment();
+    apply_magnets(*j, *out.magnets, free);
     free.check_against(rig);  // a fitted magnet far off the rig's is refused, naming the unit
   }
   Pipeline p(rig, &free, tracking::Method::kJoint, {});
@@ -380,9 +394,7 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
 
 void apply(const Joint& joint, const JointCalibration& jc, calibration::Calibration& cal) {
   cal.joint_models[joint.id] = jc.kinematics.model;
-  if (!jc.magnets) return;
-  cal.units[joint.proximal].magnet_moment_Am2 = jc.magnets->proximal.moment();
-  cal.units[joint.distal].magnet_moment_Am2 = jc.magnets->distal.moment();
+  if (jc.magnets) apply_magnets(joint, *jc.magnets, cal);
 }
 
 std::string format_counts(const PipelineCounts& c) {

@@ -35,6 +35,8 @@ struct MagnetFit {
 // Frames beyond this many are thinned evenly: the magnets are two vectors,
 // and a few hundred frames over the motion hold them many times over.
 constexpr size_t kMaxMagnetFrames = 300;
+// The fit's prior on each magnet: its tolerances about the rig's
+// (kMagnet*Sigma*, common/rig.h).
 
 MagnetFit fit_magnets(const Unit& proximal, const Unit& distal, const std::vector<PairedFrame>& frames,
                       FieldModel field);

@@ -110,6 +110,28 @@ TEST(CalibrationFile, RoundTripsAndChecksTheRig) {
   EXPECT_THROW(fc.apply(f), Error);
 }
 
+// A fitted magnet (`calibrate joint --fit-magnets`): its moment and centre
+// come back from the file and take the rig's place; one far off the rig's
+// is refused, naming the key.
+TEST(CalibrationFile, KeepsAFittedMagnetsMomentAndCentre) {
+  const Rig rig = elbow();
+  Calibration cal;
+  const Eigen::Vector3d m(0.004, -0.003, 0.197), c(0.21, -22.15, 13.3);
+  cal.units["elbow_d"].magnet_moment_Am2 = m;
+  cal.units["elbow_d"].magnet_position_mm = c;
+  const std::string path = test::scratch_dir("cal_magnet") + "/cal.yaml";
+  save_calibration(cal, path);
+  const Calibration back = load_calibration(path);
+  back.check_against(rig);
+  const Magnet& fitted = back.with_magnets(rig).find_unit("elbow_d")->magnet;
+  EXPECT_LT((fitted.moment() - m).norm(), 1e-8);
+  EXPECT_LT((fitted.position_mm - c).norm(), 1e-5);
+  EXPECT_EQ(back.with_magnets(rig).find_unit("elbow_p")->magnet.position_mm, rig.find_unit("elbow_p")->magnet.position_mm);
+  Calibration far = back;
+  far.units["elbow_d"].magnet_position_mm = rig.find_unit("elbow_d")->magnet.position_mm + Eigen::Vector3d(0, 0, 4);
+  EXPECT_THAT(test::error_of([&] { far.check_against(rig); }), HasSubstr("units.elbow_d.magnet.position_mm"));
+}
+
 }  // namespace
 }  // namespace magdot::calibration
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "support/test_support.h"
@@ -87,6 +88,39 @@ TEST(JointModel, TheCalibratedHingeAndTheSmootherGoBeyondTheFreeBound) {
     EXPECT_GT(r->within_2sigma, 0.90);
     EXPECT_LT(r->within_2sigma, 0.99);
   }
+}
+
+// Real magnets, off the rig's by their tolerances (knee_gait_real): with the
+// rig's magnets the joint model is worse than the free solve, and its filters
+// stay above the free per-frame bound; with the magnets fitted in the same
+// 15 s (`--fit-magnets`) both filters go beyond it as far as with exact magnets.
+TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
+  const auto s = test::simulate_and_calibrate(
+      "joint_model_knee_real", "config/rigs/knee.yaml",
+      test::read_file(test::source_path("config/scenarios/knee_gait_real.yaml")));
+  const double free_bound = bound(s, {"--model", "free"});
+  std::map<std::string, std::map<std::string, Replayed>> runs;
+  for (const bool fit : {false, true}) {
+    test::CalibratedSession c = s;
+    c.cal = s.dir + (fit ? "/fitted.yaml" : "/rigs.yaml");
+    std::vector<std::string> args = {"calibrate", "joint", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
+                                     "--joint", "knee", "--to", "15", "--out", c.cal};
+    if (fit) args.push_back("--fit-magnets");
+    const auto cal = test::run_magdot(args);
+    ASSERT_EQ(cal.exit_code, 0) << cal.err;
+    std::printf("%s", cal.out.c_str());
+    if (fit) {
+      EXPECT_NE(cal.out.find("magnet of knee_p:"), std::string::npos) << cal.out;
+      EXPECT_NE(test::read_file(c.cal).find("position_mm"), std::string::npos) << test::read_file(c.cal);
+    }
+    for (const char* smooth : {"none", "causal", "full"}) runs[fit ? "fit" : "rig"][smooth] = replay(c, "joint", smooth);
+  }
+  std::printf("free bound %.3f\n", free_bound);
+  EXPECT_GT(runs["rig"]["none"].rmse, free_bound);
+  EXPECT_GT(runs["rig"]["full"].rmse, free_bound);
+  EXPECT_LT(runs["fit"]["causal"].rmse, 0.85 * free_bound);
+  EXPECT_LT(runs["fit"]["full"].rmse, 0.6 * free_bound);
+  EXPECT_GT(runs["fit"]["none"].within_2sigma, 0.90);
 }
 
 TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {

@@ -133,8 +133,8 @@ void add_calibrate_verb(CLI::App& app) {
   jc->add_option("--from", jo->from, "Start of the motion in the recording (s; default its start)");
   jc->add_option("--to", jo->to, "End of the motion in the recording (s; default its end)");
   jc->add_flag("--fit-magnets", jo->fit_magnets,
-               "Also fit both units' magnets (moment and direction) to the motion first (experimental: see "
-               "docs/calibration.md)");
+               "Also fit both units' magnets (moment, direction and centre, within their tolerances) to the "
+               "motion first: for real magnets, off the rig's (see docs/calibration.md)");
   jc->add_option("--out", jo->out, "Calibration file to write")->required();
   jc->callback([jo] {
     const Rig rig = load_rig(jo->rig);
@@ -148,9 +148,11 @@ void add_calibrate_verb(CLI::App& app) {
     if (fit.magnets) {
       for (const Magnet* m : {&fit.magnets->proximal, &fit.magnets->distal}) {
         const Unit& u = *rig.find_unit(m == &fit.magnets->proximal ? joint.proximal : joint.distal);
-        std::printf("%s: magnet of %s: %.5f A·m² (%+.2f %% of the rig's), %.2f° off its direction\n", jo->out.c_str(),
-                    u.id.c_str(), m->moment_Am2, 100.0 * (m->moment_Am2 / u.magnet.moment_Am2 - 1.0),
-                    rad2deg(std::acos(std::clamp(m->moment_dir.dot(u.magnet.moment_dir), -1.0, 1.0))));
+        std::printf("%s: magnet of %s: %.5f A·m² (%+.2f %% of the rig's), %.2f° off its direction, centre %.3f mm "
+                    "from the rig's\n",
+                    jo->out.c_str(), u.id.c_str(), m->moment_Am2, 100.0 * (m->moment_Am2 / u.magnet.moment_Am2 - 1.0),
+                    rad2deg(std::acos(std::clamp(m->moment_dir.dot(u.magnet.moment_dir), -1.0, 1.0))),
+                    (m->position_mm - u.magnet.position_mm).norm());
       }
       std::printf("%s: magnets fitted to %ld frames: chi2/dof %.3f with the rig's, %.3f with the fitted\n",
                   jo->out.c_str(), fit.magnets->frames, fit.magnets->chi2_per_dof_rig, fit.magnets->chi2_per_dof_fitted);
