@@ -159,15 +159,34 @@ std::optional<JointTracker::PoseSolve> JointTracker::solve_with_restart(const st
                                                                         const Pose& start, JointEstimate& e) {
   std::optional<PoseSolve> best = solve_pose(p, d, start, g1_, g2_);
   if (!best) return std::nullopt;
+  if (!previous_) return escape_mirror(p, d, start, best);
   // A lost track (χ² beyond the noise) is started once more from the two
   // localisations, and the better of the two kept.
-  if (best->chi2_per_dof > options_.lost_chi2_per_dof && previous_) {
+  if (best->chi2_per_dof > options_.lost_chi2_per_dof) {
     loc1_.reset();
     loc2_.reset();
     if (const auto again = initial_pose(p, d, e)) {
       e.quality |= kQualityRestarted;
       const auto retry = solve_pose(p, d, *again, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
       if (retry && retry->chi2_per_dof < best->chi2_per_dof) best = retry;
+      best = escape_mirror(p, d, *again, best);
+    }
+  }
+  return best;
+}
+
+std::optional<JointTracker::PoseSolve> JointTracker::escape_mirror(const std::vector<WeightedReading>& p,
+                                                                   const std::vector<WeightedReading>& d,
+                                                                   const Pose& start,
+                                                                   std::optional<PoseSolve> best) const {
+  if (best && !(best->chi2_per_dof > options_.lost_chi2_per_dof)) return best;
+  // Each turn keeps where unit 1 saw magnet 2 (initial_pose's t12).
+  const Eigen::Vector3d m2 = partner_of(true).position_mm, seen = start.t + start.R * m2;
+  for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Matrix3d half = Eigen::AngleAxisd(kPi, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+    for (const Eigen::Matrix3d& R : {Eigen::Matrix3d(half * start.R), Eigen::Matrix3d(start.R * half)}) {
+      const auto s = solve_pose(p, d, {R, seen - R * m2}, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+      if (s && (!best || s->chi2_per_dof < best->chi2_per_dof)) best = s;
     }
   }
   return best;
@@ -178,7 +197,7 @@ std::optional<JointTracker::PoseSolve> JointTracker::free_start(const std::vecto
                                                                 JointEstimate& e) {
   const auto start = initial_pose(p, d, e);
   if (!start) return std::nullopt;
-  return solve_pose(p, d, *start, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  return escape_mirror(p, d, *start, solve_pose(p, d, *start, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()));
 }
 
 std::optional<JointEstimate> JointTracker::constrained_update(const std::vector<WeightedReading>& p,

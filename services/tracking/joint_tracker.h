@@ -89,6 +89,12 @@ class JointTracker {
   std::optional<PoseSolve> solve_with_restart(const std::vector<WeightedReading>& proximal,
                                               const std::vector<WeightedReading>& distal, const Pose& start,
                                               JointEstimate& e);
+  // A lost solve from a fresh start may sit in a mirror of the true pose: the
+  // start turned half a turn about each axis of either unit is solved too,
+  // and the best of all kept.
+  std::optional<PoseSolve> escape_mirror(const std::vector<WeightedReading>& proximal,
+                                         const std::vector<WeightedReading>& distal, const Pose& start,
+                                         std::optional<PoseSolve> best) const;
   // The magnet a unit's sensors see, and its octupole under the field model.
   const Magnet& partner_of(bool on_proximal) const;
   double octupole_of(const Magnet& m) const;

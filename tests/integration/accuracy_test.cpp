@@ -212,6 +212,21 @@ TEST(Accuracy, StrongerInterfererIsFlaggedWhileClose) {
   EXPECT_EQ(near.silent_wrong, 0);
 }
 
+// The hip placed for walking (config/rigs/hip_placed.yaml): the free solve of
+// its first frame from the two localisations falls into a mirror of the true
+// pose (θ 36°, φ 157° for 75°, −5°: χ²/dof beyond the lost threshold, the
+// row flagged); the start turned half a turn about the units' axes finds the
+// true one, and no row is off.
+TEST(Accuracy, AHipsStartInAMirroredPoseIsEscaped) {
+  const Result r = run("config/rigs/hip_placed.yaml", scenario("hip_walk.yaml"), "hip_walk", tracking::Method::kJoint,
+                       true, true);
+  EXPECT_EQ(r.eval.matched, r.eval.truth_rows);
+  EXPECT_LT(r.eval.theta.max_abs, kWrongDeg);
+  EXPECT_LT(r.eval.phi.max_abs, kWrongDeg);
+  EXPECT_LT(r.eval.theta.rmse(), 2.5);
+  EXPECT_LT(r.eval.phi.rmse(), 2.5);
+}
+
 // The whole body walking: ten joints, each unit also seeing the magnets of
 // the neighbouring joints, which the tracker does not model.
 TEST(Accuracy, BodyWalkEveryJointNearItsBound) {
