@@ -2,9 +2,9 @@
 # config/scenarios/body_walk.yaml`, docs/tracking.md): the default units of
 # SPEC §1 as in shoulder.yaml, the distal unit turned on the thigh so that the
 # units face each other where the hip works (θ near 90°), its limb axis
-# along −x of the distal unit. Per-frame bound over the walk's hip motion
-# 1.64°/1.13° at the canonical D and h, against 7.37°/2.48° with the body
-# rig's hips (limb axis z, the units face to face with the leg straight).
+# along −x of the distal unit. Per-frame bound over its walk (hip_walk.yaml)
+# 1.66°/1.14° at the canonical D and h, against 7.37°/2.48° over the body's
+# walk with the body rig's hips (limb axis z: face to face with the leg straight).
 units:
   - id: hip_p
     sensors_mm: [[0, 10, 0], [-5, 5, 0], [5, 5, 0], [-10, 0, 0], [10, 0, 0],

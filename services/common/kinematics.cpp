@@ -13,25 +13,22 @@ Pose JointKinematics::hinge_pose(double angle_rad) const {
   return {R, centre_s1_mm - R * centre_s2_mm};
 }
 
+namespace {
+// S2 in S1 at rest (SPEC §2): facing each other D apart.
+Eigen::Matrix3d rest_rotation() { return rot_z(180.0); }
+}  // namespace
+
+Eigen::Matrix3d JointGeometry::limb_turn() const {
+  if (limb_axis.isApprox(Eigen::Vector3d::UnitZ())) return Eigen::Matrix3d::Identity();
+  return Eigen::Quaterniond::FromTwoVectors(rest_rotation() * limb_axis, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
 Pose JointGeometry::relative_pose(const Angles& s) const {
   const Eigen::Vector3d rest_t(0, D_mm, 0);
-  const Eigen::Matrix3d rest_R = rot_z(180.0);
   const Eigen::Vector3d centre = this->centre();
-  Eigen::Matrix3d move;
-  if (dof == 1) {
-    move = rot_z(s.theta_deg);
-  } else {
-    if (limb_axis.isApprox(Eigen::Vector3d::UnitZ())) {
-      move = rot_z(s.phi_deg) * rot_y(s.theta_deg) * rot_z(twist_deg);
-    } else {
-      // Turn the rest limb direction onto (θ, φ); the twist turns about the limb.
-      const Eigen::Vector3d v0 = rest_R * limb_axis;
-      const Eigen::Vector3d target = rot_z(s.phi_deg) * rot_y(s.theta_deg) * Eigen::Vector3d::UnitZ();
-      move = Eigen::Quaterniond::FromTwoVectors(v0, target).toRotationMatrix() *
-             Eigen::AngleAxisd(deg2rad(twist_deg), v0).toRotationMatrix();
-    }
-  }
-  return {move * rest_R, centre + move * (rest_t - centre)};
+  const Eigen::Matrix3d move =
+      dof == 1 ? rot_z(s.theta_deg) : Eigen::Matrix3d(rot_z(s.phi_deg) * rot_y(s.theta_deg) * rot_z(twist_deg) * limb_turn());
+  return {move * rest_rotation(), centre + move * (rest_t - centre)};
 }
 
 namespace {

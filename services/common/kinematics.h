@@ -14,8 +14,10 @@ namespace magdot {
 
 // The canonical rigs of SPEC §2. Hinge: axis z through (−h, D/2, 0) in S1,
 // S2 at (0, D, 0) with R12 = Rz(180°) at θ = 0. Ball: centre (0, D/2, −h) in
-// S1, the same rest pose, and R12 = Rz(φ) Ry(θ) Rz(180°) Rv(twist), so that the
-// limb axis v of S2 (SPEC: v(S1) = R12 v) points at (θ, φ) when v = z.
+// S1, the same rest pose, and R12 = Rz(φ) Ry(θ) Rz(twist) F Rz(180°), so that the
+// limb axis v of S2 (SPEC: v(S1) = R12 v) points at (θ, φ): F (limb_turn) turns
+// the limb's rest direction Rz(180°) v onto z, the identity when v = z. A unit
+// turned on its segment (v off z) so moves as an unturned one, turned by F.
 struct JointGeometry {
   int dof = 1;
   double D_mm = 36.0;
@@ -29,6 +31,8 @@ struct JointGeometry {
 
   // Pose of S2 in S1 for the bone's angles, before skin deformation.
   Pose relative_pose(const Angles& s) const;
+  // F above (2-DoF joints).
+  Eigen::Matrix3d limb_turn() const;
   // The point the joint turns about, in S1: the hinge axis's (−h, D/2, 0)
   // or the ball's centre (0, D/2, −h).
   Eigen::Vector3d centre() const;

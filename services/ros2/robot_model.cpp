@@ -69,9 +69,6 @@ RobotModel robot_model(const Rig& rig, const Body& body, const std::string& name
       continue;
     }
     const JointGeometry& g = body.geometry.at(s.joint);
-    if (g.dof == 2 && !g.limb_axis.isApprox(Eigen::Vector3d::UnitZ()))
-      fail(rig.source, 0, "joints." + s.joint + ".limb_axis_in_distal",
-           "a ROS 2 or URDF model needs the limb axis along z of the distal unit");
     if (g.twist_deg != 0.0)
       fail(rig.source, 0, "joints." + s.joint, "a ROS 2 or URDF model needs a joint without twist");
     const Eigen::Vector3d c = g.centre();

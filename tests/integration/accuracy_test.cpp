@@ -214,7 +214,7 @@ TEST(Accuracy, StrongerInterfererIsFlaggedWhileClose) {
 
 // The hip placed for walking (config/rigs/hip_placed.yaml): the free solve of
 // its first frame from the two localisations falls into a mirror of the true
-// pose (θ 36°, φ 157° for 75°, −5°: χ²/dof beyond the lost threshold, the
+// pose (θ 37°, φ 158° for 75°, −5°: χ²/dof beyond the lost threshold, the
 // row flagged); the start turned half a turn about the units' axes finds the
 // true one, and no row is off.
 TEST(Accuracy, AHipsStartInAMirroredPoseIsEscaped) {

@@ -140,8 +140,8 @@ TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {
 }
 
 // Placement design on the body's hips: the search finds the distal unit
-// turned to the hips' working direction (θ 75–105°, φ ±5° in the walk), and
-// with it a bound several times below the rig's placement.
+// turned to the hips' working direction (θ 75–105°, φ ±5° in the walk: θ0
+// 90°), and with it a bound several times below the rig's placement.
 TEST(Place, TheHipsPlacementFromTheSearchCutsTheirBound) {
   const auto r = test::run_magdot({"place", "--rig", test::source_path("config/rigs/body.yaml"), "--motion",
                                    test::source_path("config/scenarios/body_walk.yaml"), "--joint", "hip_l", "--top",
@@ -166,7 +166,6 @@ TEST(Place, TheHipsPlacementFromTheSearchCutsTheirBound) {
   // Columns: D, h, θ0, φ0, σθ, σφ, × given, gap.
   EXPECT_GT(given[4], 5.0);  // the rig's hips: about 7.4°
   EXPECT_DOUBLE_EQ(best[2], 90.0);
-  EXPECT_DOUBLE_EQ(best[3], 0.0);
   EXPECT_LT(best[4], given[4] / 4);
   EXPECT_LT(best[6], 0.25);
   EXPECT_GE(best[7], 30.0);

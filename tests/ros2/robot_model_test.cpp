@@ -14,8 +14,8 @@
 namespace magdot::ros2 {
 namespace {
 
-void expect_same_poses(const std::string& rig_relative) {
-  const Rig rig = load_rig(test::source_path(rig_relative));
+void expect_same_poses(const std::string& rig_file) {
+  const Rig rig = load_rig(rig_file);
   const Body body = build_body(rig, default_geometry(rig));
   const RobotModel m = robot_model(rig, body, "test");
   std::mt19937 rng(7);
@@ -28,16 +28,15 @@ void expect_same_poses(const std::string& rig_relative) {
     const auto got = m.link_poses(angles);
     for (const auto& [segment, p] : want) {
       ASSERT_TRUE(got.count(segment)) << segment;
-      EXPECT_LT((got.at(segment).t - p.t).norm(), 1e-9) << rig_relative << " " << segment;
-      EXPECT_LT((got.at(segment).R - p.R).norm(), 1e-12) << rig_relative << " " << segment;
+      EXPECT_LT((got.at(segment).t - p.t).norm(), 1e-9) << rig_file << " " << segment;
+      EXPECT_LT((got.at(segment).R - p.R).norm(), 1e-12) << rig_file << " " << segment;
     }
   }
 }
 
 TEST(RobotModel, ItsJointsGiveTheBodyModelsPoses) {
-  expect_same_poses("config/rigs/body.yaml");
-  expect_same_poses("config/rigs/elbow.yaml");
-  expect_same_poses("config/rigs/shoulder.yaml");
+  for (const char* rig : {"body", "elbow", "shoulder", "hip_placed"})
+    expect_same_poses(test::source_path(std::string("config/rigs/") + rig + ".yaml"));
 }
 
 TEST(RobotModel, EachHingeIsOneRevoluteJointAndEachBallTwoThetaBeforePhi) {
@@ -58,16 +57,20 @@ TEST(RobotModel, EachHingeIsOneRevoluteJointAndEachBallTwoThetaBeforePhi) {
   }
 }
 
-TEST(RobotModel, ALimbAxisOffZIsRefusedByName) {
+// A unit turned on its segment (its limb axis off z, as `magdot place`
+// turns the hips' distal units) moves as an unturned one turned by a fixed
+// rotation (kinematics.h), so its joint is still θ and φ as two revolute
+// joints: the body with both hips turned so.
+TEST(RobotModel, ATurnedUnitsJointIsStillTwoRevoluteJoints) {
   const std::string dir = test::scratch_dir("robot_model_axis");
-  std::string text = test::read_file(test::source_path("config/rigs/shoulder.yaml"));
-  const auto at = text.find("limb_axis_in_distal: [0, 0, 1]");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, std::string("limb_axis_in_distal: [0, 0, 1]").size(), "limb_axis_in_distal: [0, 1, 0]");
+  std::string text = test::read_file(test::source_path("config/rigs/body.yaml"));
+  for (const char* hip : {"  - id: hip_l\n", "  - id: hip_r\n"}) {
+    const auto at = text.find("limb_axis_in_distal: [0, 0, 1]", text.find(hip));
+    ASSERT_NE(at, std::string::npos) << hip;
+    text.replace(at, std::string("limb_axis_in_distal: [0, 0, 1]").size(), "limb_axis_in_distal: [-1, 0, 0]");
+  }
   test::write_file(dir + "/rig.yaml", text);
-  const Rig rig = load_rig(dir + "/rig.yaml");
-  const std::string e = test::error_of([&] { robot_model(rig, build_body(rig, default_geometry(rig)), "r"); });
-  EXPECT_NE(e.find("limb_axis_in_distal"), std::string::npos) << e;
+  expect_same_poses(dir + "/rig.yaml");
 }
 
 TEST(Geometry, RollPitchYawInvertsTheRigsRotation) {
