@@ -146,7 +146,11 @@ joints:
     dof: 2
     proximal: hip_l_p
     distal: hip_l_d
-    limb_axis_in_distal: [0, 0, 1]
+    # The distal unit turned on the thigh to face the pelvis's unit where the
+    # hip works (`magdot place`, docs/tracking.md). [0, 0, 1] here is the
+    # poor placement it replaces: face to face with the leg straight, 7.4°/2.5°
+    # bound over the walk against 1.6°/1.1°.
+    limb_axis_in_distal: [-1, 0, 0]
   - id: knee_l
     dof: 1
     proximal: knee_l_p
@@ -169,7 +173,11 @@ joints:
     dof: 2
     proximal: hip_r_p
     distal: hip_r_d
-    limb_axis_in_distal: [0, 0, 1]
+    # The distal unit turned on the thigh to face the pelvis's unit where the
+    # hip works (`magdot place`, docs/tracking.md). [0, 0, 1] here is the
+    # poor placement it replaces: face to face with the leg straight, 7.4°/2.5°
+    # bound over the walk against 1.6°/1.1°.
+    limb_axis_in_distal: [-1, 0, 0]
   - id: knee_r
     dof: 1
     proximal: knee_r_p

@@ -46,8 +46,9 @@ struct RobotModel {
 };
 
 // Throws Error naming the rig's key when the body cannot be written as
-// revolute joints (a 2-DoF joint whose limb axis is not z of its distal
-// unit, a twist) or a link's name is taken twice.
+// revolute joints (a 2-DoF joint with a twist) or a link's name is taken
+// twice. A distal unit turned on its segment (limb axis off z) is the
+// unturned one behind a fixed rotation (kinematics.h), so it can.
 RobotModel robot_model(const Rig& rig, const Body& body, const std::string& name);
 
 // The joint-state name of one angle of a joint.

@@ -143,7 +143,17 @@ TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {
 // turned to the hips' working direction (θ 75–105°, φ ±5° in the walk: θ0
 // 90°), and with it a bound several times below the rig's placement.
 TEST(Place, TheHipsPlacementFromTheSearchCutsTheirBound) {
-  const auto r = test::run_magdot({"place", "--rig", test::source_path("config/rigs/body.yaml"), "--motion",
+  // The body's hips as they were before the search: limb axis z, the units
+  // face to face with the leg straight (config/rigs/body.yaml says so).
+  std::string text = test::read_file(test::source_path("config/rigs/body.yaml"));
+  for (const char* hip : {"  - id: hip_l\n", "  - id: hip_r\n"}) {
+    const auto at = text.find("limb_axis_in_distal: [-1, 0, 0]", text.find(hip));
+    ASSERT_NE(at, std::string::npos) << hip;
+    text.replace(at, std::string("limb_axis_in_distal: [-1, 0, 0]").size(), "limb_axis_in_distal: [0, 0, 1]");
+  }
+  const std::string straight = test::scratch_dir("place_hips") + "/body_straight_hips.yaml";
+  test::write_file(straight, text);
+  const auto r = test::run_magdot({"place", "--rig", straight, "--motion",
                                    test::source_path("config/scenarios/body_walk.yaml"), "--joint", "hip_l", "--top",
                                    "3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -176,6 +186,20 @@ TEST(Place, TheHipsPlacementFromTheSearchCutsTheirBound) {
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--d-mm"), std::string::npos) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+
+  // The shipped body has the search's turn at its own D and h.
+  const auto shipped = test::run_magdot({"place", "--rig", test::source_path("config/rigs/body.yaml"), "--motion",
+                                         test::source_path("config/scenarios/body_walk.yaml"), "--joint", "hip_l",
+                                         "--top", "1"});
+  ASSERT_EQ(shipped.exit_code, 0) << shipped.err;
+  std::istringstream sh(shipped.out);
+  for (int i = 0; i < 3; ++i) std::getline(sh, line);
+  std::istringstream sg(line);
+  sg >> label;
+  for (double& v : given) sg >> v;
+  ASSERT_EQ(label, "given") << shipped.out;
+  EXPECT_LT(given[4], 2.0) << shipped.out;
+  EXPECT_LT(given[5], 1.5) << shipped.out;
 }
 
 }  // namespace

@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 
+#include "common/csv.h"
+#include "common/geometry.h"
 #include "common/results_csv.h"
 #include "support/test_support.h"
 
@@ -248,6 +250,38 @@ TEST_P(LiveDemoUnderLoad, CarriesTheBodyToTheSkeletonAndAccountsForEveryFrame) {
   EXPECT_GT(rows_per_stamp.size(), 100u);
   for (const auto& [stamp, rows] : rows_per_stamp) EXPECT_EQ(rows % 12, 0) << stamp;
   EXPECT_NE(r.out.find("live accuracy"), std::string::npos);
+
+  // The hips, placed by `magdot place` (issue 15): RMSE at most 2.5° live,
+  // and no row beyond 4σ without a quality flag.
+  std::map<std::pair<long long, std::string>, AngleRow> truth;
+  for (const AngleRow& t : read_angles(dir + "/truth.csv")) truth[{std::llround(t.t_s * 1e6), t.joint}] = t;
+  CsvReader live(dir + "/live_angles.csv");
+  const size_t ct = live.require("t_s"), cj = live.require("joint"), cth = live.require("theta_deg"),
+               cph = live.require("phi_deg"), cst = live.require("sigma_theta_deg"), csp = live.require("sigma_phi_deg"),
+               cq = live.require("quality");
+  std::map<std::string, std::pair<double, double>> sum2;
+  std::map<std::string, long> n, beyond_unflagged;
+  while (live.next()) {
+    const std::string joint(live.field(cj));
+    if (joint != "hip_l" && joint != "hip_r") continue;
+    const auto t = truth.find({std::llround(live.number(ct) * 1e6), joint});
+    ASSERT_NE(t, truth.end()) << joint << " at " << live.field(ct);
+    const double dth = live.number(cth) - t->second.theta_deg, dph = wrap_deg(live.number(cph) - *t->second.phi_deg);
+    sum2[joint].first += dth * dth;
+    sum2[joint].second += dph * dph;
+    ++n[joint];
+    if ((std::abs(dth) > 4 * live.number(cst) || std::abs(dph) > 4 * live.number(csp)) && live.number(cq) == 0)
+      ++beyond_unflagged[joint];
+  }
+  for (const char* hip : {"hip_l", "hip_r"}) {
+    ASSERT_EQ(n[hip], 1001) << hip;
+    const double rms_theta = std::sqrt(sum2[hip].first / n[hip]), rms_phi = std::sqrt(sum2[hip].second / n[hip]);
+    std::printf("%s live: rmse %.3f / %.3f deg, %ld rows beyond 4 sigma unflagged\n", hip, rms_theta, rms_phi,
+                beyond_unflagged[hip]);
+    EXPECT_LE(rms_theta, 2.5) << hip;
+    EXPECT_LE(rms_phi, 2.5) << hip;
+    EXPECT_EQ(beyond_unflagged[hip], 0) << hip;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Speeds, LiveDemoUnderLoad, ::testing::Values("0", "1"),

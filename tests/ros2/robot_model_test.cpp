@@ -58,16 +58,19 @@ TEST(RobotModel, EachHingeIsOneRevoluteJointAndEachBallTwoThetaBeforePhi) {
 }
 
 // A unit turned on its segment (its limb axis off z, as `magdot place`
-// turns the hips' distal units) moves as an unturned one turned by a fixed
-// rotation (kinematics.h), so its joint is still θ and φ as two revolute
-// joints: the body with both hips turned so.
+// turned the body's hips' distal units) moves as an unturned one turned by a
+// fixed rotation (kinematics.h), so its joint is still θ and φ as two
+// revolute joints: the shipped body, and the body with its hips straight.
 TEST(RobotModel, ATurnedUnitsJointIsStillTwoRevoluteJoints) {
+  const Rig rig = load_rig(test::source_path("config/rigs/body.yaml"));
+  ASSERT_FALSE(rig.find_joint("hip_l")->limb_axis_in_distal->isApprox(Eigen::Vector3d::UnitZ()));
+  expect_same_poses(test::source_path("config/rigs/body.yaml"));
   const std::string dir = test::scratch_dir("robot_model_axis");
   std::string text = test::read_file(test::source_path("config/rigs/body.yaml"));
   for (const char* hip : {"  - id: hip_l\n", "  - id: hip_r\n"}) {
-    const auto at = text.find("limb_axis_in_distal: [0, 0, 1]", text.find(hip));
+    const auto at = text.find("limb_axis_in_distal: [-1, 0, 0]", text.find(hip));
     ASSERT_NE(at, std::string::npos) << hip;
-    text.replace(at, std::string("limb_axis_in_distal: [0, 0, 1]").size(), "limb_axis_in_distal: [-1, 0, 0]");
+    text.replace(at, std::string("limb_axis_in_distal: [-1, 0, 0]").size(), "limb_axis_in_distal: [0, 0, 1]");
   }
   test::write_file(dir + "/rig.yaml", text);
   expect_same_poses(dir + "/rig.yaml");
