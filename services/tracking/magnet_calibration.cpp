@@ -14,7 +14,7 @@ MagnetFit fit_magnets(const Unit& u1, const Unit& u2, const std::vector<PairedFr
   const size_t step = all.size() > kMaxMagnetFrames ? (all.size() + kMaxMagnetFrames - 1) / kMaxMagnetFrames : 1;
   for (size_t i = 0; i < all.size(); i += step) frames.push_back(&all[i]);
   const bool octupole = field == FieldModel::kOctupole;
-  // Per frame: ω, t, g1, g2; then both moments.
+  // Per frame: ω, t, g1, g2; then both magnets' moments and centres.
   std::vector<std::array<double, 12>> x(frames.size());
   Eigen::Vector3d m1 = u1.magnet.moment(), m2 = u2.magnet.moment();
   Eigen::Vector3d c1 = u1.magnet.position_mm, c2 = u2.magnet.position_mm;
@@ -44,7 +44,8 @@ MagnetFit fit_magnets(const Unit& u1, const Unit& u2, const std::vector<PairedFr
     const Eigen::Matrix3d Ac = Eigen::Matrix3d::Identity() / kMagnetPlacementSigma_mm;
     problem.AddResidualBlock(new ceres::NormalPrior(Ac, u->magnet.position_mm), nullptr, c->data());
   }
-  const double dof = static_cast<double>(active) - 12.0 * static_cast<double>(frames.size()) - 12.0;
+  // The priors' twelve residuals balance the magnets' twelve parameters.
+  const double dof = static_cast<double>(active) - 12.0 * static_cast<double>(frames.size());
   MagnetFit out;
   out.frames = static_cast<long>(frames.size());
   double chi2_rig = 0.0, dof_rig = 0.0;

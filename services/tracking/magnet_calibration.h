@@ -1,11 +1,14 @@
 #pragma once
 // Magnet calibration: each unit's magnet as it is, not as the rig says. Real
-// magnets differ from their data sheet by a few percent in moment and a
-// degree or two in direction; each unit then sees its partner's field off
+// magnets differ from their data sheet by a few percent in moment, a degree
+// or two in direction and a fraction of a millimetre in place; each unit
+// then sees its partner's field off
 // the model, and the two views of one relative pose disagree. Over a motion
 // of the joint they can only agree with the true magnets: a bundle
 // adjustment of every frame's pose and backgrounds with both magnets'
-// moment vectors (each in its own unit's frame) recovers them.
+// moment vectors and centres (each in its own unit's frame), held near the
+// rig's by their tolerances (kMagnet*Sigma*, common/rig.h), finds the most
+// probable ones.
 #include <Eigen/Core>
 #include <vector>
 
@@ -32,11 +35,9 @@ struct MagnetFit {
   long frames = 0;
 };
 
-// Frames beyond this many are thinned evenly: the magnets are two vectors,
+// Frames beyond this many are thinned evenly: the magnets are four vectors,
 // and a few hundred frames over the motion hold them many times over.
 constexpr size_t kMaxMagnetFrames = 300;
-// The fit's prior on each magnet: its tolerances about the rig's
-// (kMagnet*Sigma*, common/rig.h).
 
 MagnetFit fit_magnets(const Unit& proximal, const Unit& distal, const std::vector<PairedFrame>& frames,
                       FieldModel field);

@@ -93,7 +93,8 @@ TEST(JointModel, TheCalibratedHingeAndTheSmootherGoBeyondTheFreeBound) {
 // Real magnets, off the rig's by their tolerances (knee_gait_real): with the
 // rig's magnets the joint model is worse than the free solve, and its filters
 // stay above the free per-frame bound; with the magnets fitted in the same
-// 15 s (`--fit-magnets`) both filters go beyond it as far as with exact magnets.
+// 15 s (`--fit-magnets`) both filters go beyond it as issue 15 asks (causal
+// under 0.85 ×, full under 0.6 ×).
 TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
   const auto s = test::simulate_and_calibrate(
       "joint_model_knee_real", "config/rigs/knee.yaml",
