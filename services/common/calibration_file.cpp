@@ -94,10 +94,10 @@ void Calibration::check_against(const Rig& rig) const {
       fail(source, 0, "units." + id + ".magnet",
            "the fitted magnet is " + format_double(100 * (ratio - 1)) + " % and " + format_double(off_deg) +
                "° off the rig's: not the rig's magnet");
-    if (u.magnet_position_mm && !((*u.magnet_position_mm - nominal.position_mm).norm() < kMaxMagnetShift_mm))
+    const double shift_mm = u.magnet_position_mm ? (*u.magnet_position_mm - nominal.position_mm).norm() : 0.0;
+    if (!(shift_mm < kMaxMagnetShift_mm))
       fail(source, 0, "units." + id + ".magnet.position_mm",
-           "the fitted magnet is " + format_double((*u.magnet_position_mm - nominal.position_mm).norm()) +
-               " mm from the rig's: not the rig's magnet");
+           "the fitted magnet is " + format_double(shift_mm) + " mm from the rig's: not the rig's magnet");
   }
   for (const auto& [id, m] : joint_models) {
     const Joint* j = rig.find_joint(id);

@@ -353,8 +353,8 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
   calibration::Calibration free = cal;
   free.joint_models.erase(joint);  // fit on the free solve's poses
   constexpr uint32_t kDoubtful = tracking::kQualityResidual | tracking::kQualitySaturated | tracking::kQualityInterference;
-  auto in_window = [&](const Joint& jj, double t, const tracking::JointEstimate& e) {
-    return jj.id == joint && t >= t0 && t <= t1 && !(e.quality & kDoubtful) && e.sigma.observable;
+  auto in_window = [&](const Joint& jj, double t, const tracking::JointEstimate& e, uint32_t doubtful) {
+    return jj.id == joint && t >= t0 && t <= t1 && !(e.quality & doubtful) && e.sigma.observable;
   };
   JointCalibration out;
   if (magnets) {
@@ -369,7 +369,7 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
                   const std::vector<tracking::WeightedReading>& b, const tracking::JointEstimate& e) {
       // Frames off the rig's magnets by their residual, or whose backgrounds
       // disagree for it, are what the fit is for.
-      if (!(jj.id == joint && t >= t0 && t <= t1 && !(e.quality & kMagnetDoubtful) && e.sigma.observable)) return;
+      if (!in_window(jj, t, e, kMagnetDoubtful)) return;
       pairs.push_back({a, b, e.s2_in_s1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), e.chi2_per_dof,
                        tracking::active_axes(a) + tracking::active_axes(b) - 12});
     });
@@ -385,7 +385,7 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
   p.track(
       recording,
       [&](const Joint& jj, double t, const tracking::JointEstimate& e) {
-        if (in_window(jj, t, e)) poses.push_back({t, e.s2_in_s1, e.sigma.covariance.topLeftCorner<6, 6>()});
+        if (in_window(jj, t, e, kDoubtful)) poses.push_back({t, e.s2_in_s1, e.sigma.covariance.topLeftCorner<6, 6>()});
       },
       {});
   out.kinematics = calibration::fit_joint_kinematics(*j, default_geometry(rig).at(joint), poses, recording);
