@@ -3,7 +3,8 @@
 # calibrate (thermal, bias; skin where the scenario has its holds), replay
 # with the paper's method and the default, and compare with the truth and the
 # Cramér-Rao bound. Nothing in the table is typed by hand.
-#   bash scripts/accuracy.sh [BUILD_DIR]      (MAGDOT_ACCURACY_OUT: another output file)
+#   bash scripts/accuracy.sh [BUILD_DIR]      (MAGDOT_ACCURACY_OUT: another output file;
+#                                             MAGDOT_ACCURACY_DRIFT=0: without the four-hour drift, 2 min)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-$root/build}
@@ -158,6 +159,36 @@ done
   echo "bound holds for motion drawn from its prior (white angular acceleration); motion"
   echo "smoother than that (the sweeps) lets the filter beat it, and its σ is then cautious."
 } >> "$out.tmp"
+# Drift over four hours: Accuracy.FourHourRunsDoNotDrift, whose printed
+# figures become the table (MAGDOT_ACCURACY_DRIFT=0 leaves it out: the suite
+# runs that test by itself).
+drift_test="$build/tests/accuracy_test"
+if [ "${MAGDOT_ACCURACY_DRIFT:-1}" != 0 ] && [ -x "$drift_test" ]; then
+  echo "==> drift: four hours" >&2
+  if ! "$drift_test" --gtest_filter=Accuracy.FourHourRunsDoNotDrift > "$work/drift.out"; then
+    cat "$work/drift.out" >&2
+    echo "accuracy.sh: the four-hour drift test failed (above)" >&2
+    exit 1
+  fi
+  {
+    echo
+    echo "## Drift over four hours"
+    echo
+    echo "The elbow at 2 Hz for four hours while the body warms the units from 30 to 34 °C"
+    echo "(bias calibrated at 31 °C) and the room's field turns 0.5 °/s: a 15 s"
+    echo "calibration motion, then random motion. The free solve's five minutes after the"
+    echo "calibration motion, and the joint model's (calibrated from the first ten minutes)"
+    echo "from 10 to 15 min, against each one's last five minutes. One run's two windows"
+    echo "differ by 4–14 % by chance alone, so the windows are pooled over independent runs"
+    echo "(seeds); the per-run ratio's standard error says what the pool resolves."
+    echo "From \`$(basename "$drift_test") --gtest_filter=Accuracy.FourHourRunsDoNotDrift\`:"
+    echo
+    echo "| estimator | runs | first window RMSE | last 5 min RMSE | last / first | per-run ratio | mean error moved (°) |"
+    echo "|---|---|---|---|---|---|---|"
+    sed -n 's/^\([a-z]*\), \([0-9]*\) runs: first rmse \([0-9.]*\) .*last 5 min rmse \([0-9.]*\) .*: ratio \([0-9.]*\) (per run \([0-9.]*\) +- \([0-9.]*\)); mean error moved \([-+0-9.]*\) +- \([0-9.]*\) deg$/| \1 | \2 | \3 | \4 | \5 | \6 ± \7 | \8 ± \9 |/p' \
+      "$work/drift.out" | sed 's/^| \(causal\|full\) |/| joint model, \1 |/; s/^| free |/| free solve |/'
+  } >> "$out.tmp"
+fi
 {
   echo
   echo "## Figures"

@@ -60,7 +60,7 @@ magdot_test(calibration_test SOURCES calibration/calibration_test.cpp calibratio
 
 # docs/accuracy.md is produced by this script: it must run, and fill every row.
 add_test(NAME AccuracyTableScript
-  COMMAND ${CMAKE_COMMAND} -E env MAGDOT_ACCURACY_OUT=${CMAKE_BINARY_DIR}/accuracy.md
+  COMMAND ${CMAKE_COMMAND} -E env MAGDOT_ACCURACY_OUT=${CMAKE_BINARY_DIR}/accuracy.md MAGDOT_ACCURACY_DRIFT=0
           bash ${PROJECT_SOURCE_DIR}/scripts/accuracy.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(AccuracyTableScript PROPERTIES LABELS integration
   PASS_REGULAR_EXPRESSION "\\| knee_gait \\| [0-9.]+ \\| [0-9.]+ \\| [0-9.]+ \\| 1\\.[01][0-9] \\|")

@@ -303,45 +303,94 @@ TEST(Accuracy, DroppedFramesGiveNoRowsAndAreCounted) {
   EXPECT_LE(r.eval.theta.rmse(), 1.25 * r.crlb_theta);
 }
 
+// Errors pooled over runs: the RMSE over all their rows.
+void pool(tracking::ErrorStats& into, const tracking::ErrorStats& e) {
+  into.n += e.n;
+  into.sum += e.sum;
+  into.sum2 += e.sum2;
+}
+
+// Mean and standard error of the mean of per-run figures.
+std::pair<double, double> mean_and_error(const std::vector<double>& x) {
+  double s = 0, s2 = 0;
+  for (const double v : x) s += v, s2 += v * v;
+  const double n = static_cast<double>(x.size()), m = s / n;
+  return {m, std::sqrt(std::max(0.0, (s2 / n - m * m) / (n - 1)))};
+}
+
 // Four hours at 2 Hz with the body warming up: the last five minutes are as
-// good as the first five (no drift), within the noise of two 600-frame samples.
-TEST(Accuracy, FourHourRunDoesNotDrift) {
-  YAML::Node doc = YAML::Load(R"(seed: 71
-rate_hz: 2
+// good as the first five (no drift), to the issue's 5 %. One run cannot show
+// that: the ratio of its two windows' RMSE spreads by 4 % (free estimator)
+// to 14 % (smoother, whose errors are correlated over many rows). So the
+// windows are pooled over kDriftRuns independent runs (seeds), and the test
+// checks that this resolves 5 % (the per-run ratios' standard error at most
+// half of it) before it holds the pooled ratio to it.
+constexpr int kDriftRuns = 48;
+
+TEST(Accuracy, FourHourRunsDoNotDrift) {
+  const Rig rig = load_rig(test::source_path("config/rigs/elbow.yaml"));
+  // Each run starts with the issue's 15 s calibration motion (one sweep
+  // through the elbow's range), then moves at random. Free estimator: the
+  // five minutes after the calibration motion and the last five. The joint
+  // model, calibrated from the first ten minutes, and both filters: 10-15
+  // minutes against the last five (neither the constrained solve nor the
+  // filter drifts).
+  struct Windows {
+    tracking::ErrorStats first, last;
+    std::vector<double> ratio, shift;  // per run: RMSE last/first, mean last - first
+    void add(const Window& f, const Window& l) {
+      pool(first, f.err);
+      pool(last, l.err);
+      ratio.push_back(l.err.rmse() / f.err.rmse());
+      shift.push_back(l.err.mean() - f.err.mean());
+    }
+  };
+  std::map<std::string, Windows> by_estimator;
+  for (int k = 0; k < kDriftRuns; ++k) {
+    YAML::Node doc = YAML::Load(R"(rate_hz: 2
 motions:
-  elbow: [{random: {duration_s: 14400, theta_min_deg: 0, theta_max_deg: 120, max_hz: 0.05}}]
+  elbow:
+    - sweep: {from_deg: 0, to_deg: 120, period_s: 15}
+    - random: {duration_s: 14385, theta_min_deg: 0, theta_max_deg: 120, max_hz: 0.05}
 temperature: {profile: warmup, from_C: 30, to_C: 34, tau_s: 1800}
 room: {yaw_rate_deg_s: 0.5}
 calibration: {bias_temp_C: 31}
 )");
-  const Result r = run("config/rigs/elbow.yaml", doc, "acc_drift");
-  const Window first = window(r, 0, 300), last = window(r, 14100, 14401);
-  std::printf("first 5 min rmse %.3f (%ld), last 5 min rmse %.3f (%ld)\n", first.err.rmse(), first.err.n,
-              last.err.rmse(), last.err.n);
-  ASSERT_GT(first.err.n, 590);
-  ASSERT_GT(last.err.n, 590);
-  // The RMSE of n samples has a relative spread of about 1/sqrt(2n): 3 %.
-  EXPECT_NEAR(last.err.rmse() / first.err.rmse(), 1.0, 0.15);
-  EXPECT_LT(std::abs(last.err.mean() - first.err.mean()), 0.5);
-
-  // The joint model, calibrated from the first 10 minutes, and both filters:
-  // neither the constrained solve nor the filter drifts.
-  const Rig rig = load_rig(test::source_path("config/rigs/elbow.yaml"));
-  calibration::Calibration cal = r.cal;
-  pipeline::apply(*rig.find_joint("elbow"), pipeline::fit_joint(rig, cal, r.dir + "/session.csv", "elbow", 0, 600), cal);
-  for (const char* smooth : {"causal", "full"}) {
-    tracking::SmoothingOptions o = tracking::parse_smoothing("--smooth", smooth);
-    o.motion_noise = 0.0;  // its maximum-likelihood value, as replay's default
-    pipeline::Pipeline p(rig, &cal, tracking::Method::kJoint, {}, o);
-    p.replay(r.dir + "/session.csv", r.dir + "/" + smooth + ".csv", {});
-    const Window f = window(r, 600, 900, std::string(smooth) + ".csv"), l = window(r, 14100, 14401, std::string(smooth) + ".csv");
-    std::printf("joint model, %s: 10-15 min rmse %.3f (%ld), last 5 min rmse %.3f (%ld), motion noise %.3g\n", smooth,
-                f.err.rmse(), f.err.n, l.err.rmse(), l.err.n, p.motion_noise().at("elbow"));
-    ASSERT_GT(f.err.n, 590);
-    ASSERT_GT(l.err.n, 590);
-    EXPECT_LT(f.err.rmse(), first.err.rmse());
-    EXPECT_NEAR(l.err.rmse() / f.err.rmse(), 1.0, 0.15) << smooth;
-    EXPECT_LT(std::abs(l.err.mean() - f.err.mean()), 0.5) << smooth;
+    doc["seed"] = 71 + k;
+    const Result r = run("config/rigs/elbow.yaml", doc, "acc_drift");
+    const Window first = window(r, 15, 315), last = window(r, 14100, 14401);
+    ASSERT_GT(first.err.n, 590);
+    ASSERT_GT(last.err.n, 590);
+    by_estimator["free"].add(first, last);
+    calibration::Calibration cal = r.cal;
+    pipeline::apply(*rig.find_joint("elbow"), pipeline::fit_joint(rig, cal, r.dir + "/session.csv", "elbow", 0, 600),
+                    cal);
+    for (const char* smooth : {"causal", "full"}) {
+      tracking::SmoothingOptions o = tracking::parse_smoothing("--smooth", smooth);
+      o.motion_noise = 0.0;  // its maximum-likelihood value, as replay's default
+      pipeline::Pipeline p(rig, &cal, tracking::Method::kJoint, {}, o);
+      p.replay(r.dir + "/session.csv", r.dir + "/" + smooth + ".csv", {});
+      const Window f = window(r, 600, 900, std::string(smooth) + ".csv"),
+                   l = window(r, 14100, 14401, std::string(smooth) + ".csv");
+      ASSERT_GT(f.err.n, 590);
+      ASSERT_GT(l.err.n, 590);
+      EXPECT_LT(f.err.rmse(), first.err.rmse()) << smooth << ", seed " << 71 + k;
+      by_estimator[smooth].add(f, l);
+    }
+  }
+  for (const auto& [estimator, w] : by_estimator) {
+    const double ratio = w.last.rmse() / w.first.rmse();
+    const auto [per_run_ratio, ratio_error] = mean_and_error(w.ratio);
+    const auto [shift, shift_error] = mean_and_error(w.shift);
+    std::printf("%s, %d runs: first rmse %.3f (%ld rows), last 5 min rmse %.3f (%ld rows): ratio %.3f "
+                "(per run %.3f +- %.3f); mean error moved %+.3f +- %.3f deg\n",
+                estimator.c_str(), kDriftRuns, w.first.rmse(), w.first.n, w.last.rmse(), w.last.n, ratio,
+                per_run_ratio, ratio_error, shift, shift_error);
+    EXPECT_LE(ratio_error, 0.025) << estimator << ": too few runs to resolve 5 %";
+    EXPECT_NEAR(ratio, 1.0, 0.05) << estimator;
+    // A bias that moved by 0.2 deg would change these RMSEs by under 0.5 %;
+    // it is held apart, as a drift the RMSE ratio cannot see.
+    EXPECT_LT(std::abs(shift), 0.2) << estimator;
   }
 }
 
