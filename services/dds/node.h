@@ -204,16 +204,17 @@ class Writer {
     writer_->get_publication_matched_status(st);
     return st.current_count;
   }
-  // Waits until `n` readers are matched; false on timeout or stop. The
-  // readers learn of this writer a moment after it learns of them, and a
-  // volatile reader drops what comes before: give them that moment.
+  // Waits until `n` readers are matched; false on timeout or stop. A reader
+  // may learn of this writer a moment after it learns of the reader; what
+  // is written in that moment waits in the writer's history for the
+  // reader's first acknowledgement (at the next heartbeat, 50 ms), so no
+  // pause is needed here: one of 250 ms held every start and restart back.
   bool wait_for_readers(int n, std::chrono::milliseconds timeout) const {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (matched() < n) {
       if (stop_requested() || std::chrono::steady_clock::now() > end) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(250));
     return true;
   }
   // Waits up to `deadline` until every matched reader has acknowledged

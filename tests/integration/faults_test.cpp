@@ -172,11 +172,14 @@ long check_against_replay(const AngleRun& run) {
 }
 
 // The target for the first output after a restart is 1 s after its
-// discovery. When the first endpoint announcement between two services is
-// lost, Fast DDS repairs it at its endpoint-discovery heartbeat, a fixed 1 s
-// (EDPSimple's edp_heartbeat_period), and the output comes later: measured
-// up to 1.87 s for the acquisition and 1.22 s for calibration (under the
-// sanitizers). What holds is asserted; each test prints its figure.
+// discovery: measured 0.00-0.46 s (15 runs of the acquisition's, tracking's
+// and calibration's faults). When the first endpoint announcement between
+// two services is lost, Fast DDS repairs it at its endpoint-discovery
+// heartbeat, a fixed 1 s (EDPSimple's edp_heartbeat_period), and the output
+// comes later: seen up to 1.87 s for the acquisition and 1.22 s for
+// calibration (under the sanitizers), before a 250 ms pause after matching
+// was taken out of every start. What holds is asserted; each test prints
+// its figure.
 constexpr double kResumeHolds_s = 2.5;
 
 // Seconds from the restarted service's discovery to the first output after it.
