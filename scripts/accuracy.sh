@@ -81,6 +81,8 @@ done
 # (the first 15 s, or the whole session where they do not excite it),
 # then the joint model per frame and through the motion filters.
 # rig scenario joint calibration-window magnets (rig: the rig's; fit: --fit-magnets)
+# [skin: then `calibrate skin` from the holds at 1-5 s and 9-13 s (90°)]
+# The window is -, T1 (from 0) or T0:T1; the evaluation starts at its end.
 beyond=(
   "elbow elbow_sweep elbow 15 rig"
   "knee knee_gait knee 15 rig"
@@ -91,6 +93,8 @@ beyond=(
   "elbow elbow_sweep_real elbow 15 fit"
   "knee knee_gait_real knee 15 fit"
   "shoulder shoulder_random_real shoulder 15 fit"
+  "elbow elbow_sweep_real_skin elbow 14:29 fit skin"
+  "knee knee_gait_real_skin knee 14:29 fit skin"
 )
 bound_of() {  # crlb output → "theta[/phi]" RMS bound
   awk 'NR == 2 {printf "%.3f", $3; if ($5 != "-") printf "/%.3f", $5}' "$1"
@@ -117,12 +121,18 @@ ratio() {  # "a[/b]" over "c[/d]"
   echo "with replay's Q. The \`_real\` scenarios draw each magnet within its tolerances (3 %"
   echo "moment, 2° direction, 0.3 mm position); the tracker assumes the rig's magnets, or, in the"
   echo "rows marked \"magnets fitted\", those \`calibrate joint --fit-magnets\` found in the same 15 s."
+  echo "The \`_skin\` scenarios deform the skin too (the distal unit turns on it by 10 % of the"
+  echo "flexion and sits 3° off after mounting) and start with two holds: the joint is calibrated"
+  echo "from 14–29 s, then \`calibrate skin\` fits the holds (0° at 1–5 s, 90° at 9–13 s) with the"
+  echo "joint model, which moves the angle's zero and scale, and the evaluation starts at 29 s."
+  echo "Their bounds are those of the measured angle: the skin scale (about 0.9) shrinks the"
+  echo "corrected angle's errors and bound alike, so their ratios read about 10 % low."
   echo
   echo "| scenario | free bound | free | joint bound | joint+field bound | joint model | causal (bound) | full (bound) | causal / free bound | full / free bound | within 2σ: joint, causal, full |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
 } >> "$out.tmp"
 for c in "${beyond[@]}"; do
-  read -r rig sc joint win magnets <<<"$c"
+  read -r rig sc joint win magnets skin <<<"$c"
   r="$root/config/rigs/$rig.yaml"; s="$root/config/scenarios/$sc.yaml"; d="$work/beyond-$sc-$magnets"
   fit=(); name=$sc; [ "$magnets" = fit ] && fit=(--fit-magnets) && name="$sc, magnets fitted"
   echo "==> beyond: $name" >&2
@@ -130,15 +140,24 @@ for c in "${beyond[@]}"; do
   "$magdot" calibrate thermal --rig "$r" --input "$d/thermal.csv" --out "$d/cal.yaml" >/dev/null
   "$magdot" calibrate iron --rig "$r" --input "$d/iron.csv" --cal "$d/cal.yaml" --out "$d/cal.yaml" >/dev/null
   "$magdot" calibrate bias --rig "$r" --input "$d/bias.csv" --cal "$d/cal.yaml" --out "$d/cal.yaml" >/dev/null
-  window=(); [ "$win" != - ] && window=(--to "$win")
+  window=(); skip=15
+  case "$win" in
+    -) ;;
+    *:*) window=(--from "${win%%:*}" --to "${win##*:}"); skip=${win##*:} ;;
+    *) window=(--to "$win") ;;
+  esac
   "$magdot" calibrate joint --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
     "${window[@]}" "${fit[@]}" --out "$d/cal.yaml" >&2
+  if [ "${skin:-}" = skin ]; then
+    "$magdot" calibrate skin --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
+      --zero 1:5 --landmark 9:13:90 --out "$d/cal.yaml" >&2
+  fi
   declare -A q=()
   for run in free:none joint:none joint:causal joint:full; do
     m=${run%%:*}; f=${run##*:}
     "$magdot" replay --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --model "$m" --smooth "$f" \
       --out "$d/$m-$f.csv" > "$d/$m-$f.out"
-    "$magdot" eval --truth "$d/truth.csv" --angles "$d/$m-$f.csv" --skip 15 > "$d/$m-$f.eval"
+    "$magdot" eval --truth "$d/truth.csv" --angles "$d/$m-$f.csv" --skip "$skip" > "$d/$m-$f.eval"
     q[$f]=$(sed -n 's/.*motion noise \([0-9.e+-]*\).*/\1/p' "$d/$m-$f.out")
   done
   for b in free joint joint+field; do "$magdot" crlb --rig "$r" --scenario "$s" --model "$b" > "$d/crlb-$b.txt"; done

@@ -32,7 +32,8 @@ struct Replayed {
   std::string motion_noise;  // of the filter, as replay printed it
 };
 
-Replayed replay(const test::CalibratedSession& s, const std::string& model, const std::string& smooth) {
+Replayed replay(const test::CalibratedSession& s, const std::string& model, const std::string& smooth,
+               const std::string& skip_s = "15") {
   const std::string out = s.dir + "/" + model + "-" + smooth + ".csv";
   const auto r = test::run_magdot({"replay", "--rig", s.rig, "--cal", s.cal, "--input", s.session, "--model", model,
                                    "--smooth", smooth, "--out", out});
@@ -40,7 +41,7 @@ Replayed replay(const test::CalibratedSession& s, const std::string& model, cons
   Replayed run{};
   const size_t at = r.out.find("motion noise ");
   if (at != std::string::npos) run.motion_noise = r.out.substr(at + 13, r.out.find(' ', at + 13) - at - 13);
-  const auto e = test::run_magdot({"eval", "--truth", s.truth, "--angles", out, "--skip", "15"});
+  const auto e = test::run_magdot({"eval", "--truth", s.truth, "--angles", out, "--skip", skip_s});
   EXPECT_EQ(e.exit_code, 0) << e.err;
   run.rmse = figure(e.out, 4);
   run.within_2sigma = std::stod(e.out.substr(e.out.rfind(' ', e.out.rfind('%')) + 1)) / 100.0;
@@ -122,6 +123,48 @@ TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
   EXPECT_LT(runs["fit"]["causal"].rmse, 0.85 * free_bound);
   EXPECT_LT(runs["fit"]["full"].rmse, 0.6 * free_bound);
   EXPECT_GT(runs["fit"]["none"].within_2sigma, 0.90);
+}
+
+// Real magnets and skin deformation (elbow_sweep_real_skin): the joint and
+// its magnets calibrated from 14-29 s, then the skin from the holds before
+// it. Fitted with the joint model, the skin's zero and scale are those of
+// the angle it will correct, and both filters go beyond the free bound, here
+// scaled by the skin's scale as the corrected angle's errors are. Fitted
+// before the joint (with the free solve's angle) they are not.
+TEST(JointModel, TheSkinFittedWithTheJointModelKeepsTheFiltersBeyondTheFreeBound) {
+  const auto s = test::simulate_and_calibrate(
+      "joint_model_elbow_skin", "config/rigs/elbow.yaml",
+      test::read_file(test::source_path("config/scenarios/elbow_sweep_real_skin.yaml")));
+  auto calibrate = [&](const std::string& cal, std::vector<std::string> args) {
+    args.insert(args.end(), {"--rig", s.rig, "--input", s.session, "--joint", "elbow", "--out", cal});
+    const auto r = test::run_magdot(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    std::printf("%s", r.out.c_str());
+    return r.out;
+  };
+  const std::vector<std::string> joint = {"calibrate", "joint", "--from", "14", "--to", "29", "--fit-magnets"};
+  const std::vector<std::string> skin = {"calibrate", "skin", "--zero", "1:5", "--landmark", "9:13:90"};
+  auto with = [](std::vector<std::string> v, const std::string& cal) {
+    v.insert(v.end(), {"--cal", cal});
+    return v;
+  };
+  test::CalibratedSession after = s, before = s;
+  after.cal = s.dir + "/skin_after.yaml";
+  before.cal = s.dir + "/skin_before.yaml";
+  calibrate(after.cal, with(joint, s.cal));
+  const std::string fitted = calibrate(after.cal, with(skin, after.cal));
+  calibrate(before.cal, with(skin, s.cal));
+  calibrate(before.cal, with(joint, before.cal));
+  const size_t at = fitted.find("scale ");
+  ASSERT_NE(at, std::string::npos) << fitted;
+  const double scale = std::stod(fitted.substr(at + 6));
+  const double free_bound = scale * bound(s, {"--model", "free"});
+  const Replayed causal = replay(after, "joint", "causal", "29"), full = replay(after, "joint", "full", "29");
+  const Replayed full_before = replay(before, "joint", "full", "29");
+  std::printf("free bound %.3f (skin scale %.4f)\n", free_bound, scale);
+  EXPECT_LT(causal.rmse, 0.85 * free_bound);
+  EXPECT_LT(full.rmse, 0.6 * free_bound);
+  EXPECT_GT(full_before.rmse, free_bound);
 }
 
 TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {
