@@ -130,7 +130,8 @@ TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
 // it. Fitted with the joint model, the skin's zero and scale are those of
 // the angle it will correct, and both filters go beyond the free bound, here
 // scaled by the skin's scale as the corrected angle's errors are. Fitted
-// before the joint (with the free solve's angle) they are not.
+// before the joint (with the free solve's angle) they are not, and
+// `calibrate joint` says so.
 TEST(JointModel, TheSkinFittedWithTheJointModelKeepsTheFiltersBeyondTheFreeBound) {
   const auto s = test::simulate_and_calibrate(
       "joint_model_elbow_skin", "config/rigs/elbow.yaml",
@@ -140,7 +141,7 @@ TEST(JointModel, TheSkinFittedWithTheJointModelKeepsTheFiltersBeyondTheFreeBound
     const auto r = test::run_magdot(args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     std::printf("%s", r.out.c_str());
-    return r.out;
+    return r;
   };
   const std::vector<std::string> joint = {"calibrate", "joint", "--from", "14", "--to", "29", "--fit-magnets"};
   const std::vector<std::string> skin = {"calibrate", "skin", "--zero", "1:5", "--landmark", "9:13:90"};
@@ -152,9 +153,11 @@ TEST(JointModel, TheSkinFittedWithTheJointModelKeepsTheFiltersBeyondTheFreeBound
   after.cal = s.dir + "/skin_after.yaml";
   before.cal = s.dir + "/skin_before.yaml";
   calibrate(after.cal, with(joint, s.cal));
-  const std::string fitted = calibrate(after.cal, with(skin, after.cal));
+  const std::string fitted = calibrate(after.cal, with(skin, after.cal)).out;
   calibrate(before.cal, with(skin, s.cal));
-  calibrate(before.cal, with(joint, before.cal));
+  const auto told = calibrate(before.cal, with(joint, before.cal));
+  EXPECT_NE(told.err.find("the skin correction of joint 'elbow' was fitted before its model"), std::string::npos)
+      << told.err;
   const size_t at = fitted.find("scale ");
   ASSERT_NE(at, std::string::npos) << fitted;
   const double scale = std::stod(fitted.substr(at + 6));

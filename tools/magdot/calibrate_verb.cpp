@@ -158,6 +158,13 @@ void add_calibrate_verb(CLI::App& app) {
                   jo->out.c_str(), fit.magnets->frames, fit.magnets->chi2_per_dof_rig, fit.magnets->chi2_per_dof_fitted);
     }
     std::printf("%s: %s\n", jo->out.c_str(), calibration::describe(joint, fit.kinematics).c_str());
+    // The skin's zero and scale belong to the angle that measured its holds,
+    // and the joint model measures another (docs/calibration.md).
+    if (c.joints.count(jo->joint))
+      std::fprintf(stderr,
+                   "magdot calibrate joint: %s: the skin correction of joint '%s' was fitted before its model; fit "
+                   "it again after this (magdot calibrate skin), so that it corrects the joint model's angle\n",
+                   jo->cal.c_str(), jo->joint.c_str());
   });
 
   auto* show = cal->add_subcommand("show", "Print what a calibration file holds");
