@@ -19,8 +19,12 @@ namespace magdot::calibration {
 constexpr double kMinThermalSpan_C = 3.0;
 
 // Per sensor and axis, fits k and the constant field c of
-// B_raw (1 + k (T − T_ref)) = c by linear least squares over raw frames of
-// stationary units whose temperature changes.
+// B_raw (1 + k (T − T_ref)) = c by weighted least squares (σ of the sensor
+// model) over raw frames of stationary units whose temperature changes.
+// An axis that reads near zero shows little of its k: every k has the prior
+// of the well-determined ones (their median and spread, empirical Bayes),
+// which decides the ill-determined ones and leaves the others as their data
+// say.
 class ThermalFit {
  public:
   explicit ThermalFit(const Rig& rig, double t_ref_C = kThermalReference_C);
@@ -31,13 +35,21 @@ class ThermalFit {
   void finish(Calibration& cal, const std::string& source) const;
 
  private:
-  // Sums of the 2×2 normal equations of B_raw = c − k·B_raw·(T − T_ref), per axis.
-  struct AxisFit {
-    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
-    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  struct AxisK {
+    double k, sigma;  // 1/°C
   };
+  // Sums of the weighted 3×3 normal equations of the parabola
+  // B_raw = c − c k ΔT + c k² ΔT² (ΔT = T − T_ref), per axis.
+  struct AxisFit {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    AxisK k() const;
+  };
+  // The prior of every k: mean and σ (1/°C).
+  std::pair<double, double> prior() const;
 
   const Rig& rig_;
+  SensorModel model_;
   double t_ref_C_;
   std::map<std::string, std::vector<std::array<AxisFit, 3>>> fits_;
   std::map<std::string, std::pair<double, double>> span_;  // lowest, highest °C

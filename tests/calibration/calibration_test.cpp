@@ -54,6 +54,36 @@ TEST(ThermalCalibration, RecoversTheSimulatorsCoefficients) {
   EXPECT_LT(worst_uT, 0.5);
 }
 
+// Magnets within their tolerances can leave a sensor's axis reading near
+// zero in the thermal recording (seed 84: one of elbow_d's), which shows
+// nothing of that axis's k: alone, its fit ran beyond the ±0.05 /°C that a
+// calibration file refuses. The prior of the well-determined axes decides
+// it, and every axis comes out near the simulator's k.
+TEST(ThermalCalibration, AnAxisThatReadsNearZeroTakesTheOthersPrior) {
+  const Rig rig = elbow();
+  const auto [dir, sc] = simulate_scenario(
+      "thermal_near_zero", "seed: 84\nrate_hz: 16\n"
+                           "magnets: {moment_tolerance_pct: 3, direction_tolerance_deg: 2, position_tolerance_mm: 0.3}\n"
+                           "motions: {elbow: [{sweep: {from_deg: 0, to_deg: 120, period_s: 10}}]}\n"
+                           "temperature: {profile: constant, value_C: 35}\n");
+  Calibration cal;
+  fit_thermal(rig, dir + "/thermal.csv", cal);
+  fit_bias(rig, dir + "/bias.csv", cal);  // the field the units read, still
+  sim::Simulator truth(rig, sc);
+  double worst = 0, weakest_uT = 1e9;
+  for (const auto& u : rig.units)
+    for (size_t s = 0; s < u.sensors_mm.size(); ++s) {
+      const Eigen::Vector3d dk = (*cal.units.at(u.id).k_per_C)[s] - truth.errors(u.id)[s].k_per_C;
+      worst = std::max(worst, dk.cwiseAbs().maxCoeff());
+      weakest_uT = std::min(weakest_uT, (*cal.units.at(u.id).bias_uT)[s].cwiseAbs().minCoeff());
+    }
+  std::printf("worst k error %.2e /°C; the weakest axis reads %.3f µT\n", worst, weakest_uT);
+  EXPECT_LT(weakest_uT, 1.0);  // the case this test is about
+  // The sensors' k spread by 5e-4 /°C about their mean: the ill-determined
+  // axis is off by about that, the others by far less.
+  EXPECT_LT(worst, 2e-3);
+}
+
 TEST(ThermalCalibration, RefusesASmallSpanNamingTheUnit) {
   const std::string dir = simulate("thermal_span", "calibration: {thermal_s: 30, thermal_from_C: 30, thermal_to_C: 31}\n");
   Calibration cal;
