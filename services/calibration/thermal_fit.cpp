@@ -64,7 +64,7 @@ std::pair<double, double> ThermalFit::prior() const {
       for (const AxisFit& f : sensor) {
         if (!(f.A.determinant() > 0)) continue;
         const AxisK e = f.k();
-        if (e.sigma < kWellDetermined_per_C) k.push_back(e.k);
+        if (std::isfinite(e.k) && e.sigma < kWellDetermined_per_C) k.push_back(e.k);
       }
   if (k.size() < 3) return {0.0, kWidePrior_per_C};
   const double m = median(k);
@@ -88,10 +88,12 @@ void ThermalFit::finish(Calibration& cal, const std::string& source) const {
         const AxisFit& f = uf[s][a];
         if (!(f.A.determinant() > 0))
           fail(source, 0, "unit " + unit, "sensor " + std::to_string(s) + " has no readings");
-        // The data's k and the prior, each by its precision.
+        // The data's k and the prior, each by its precision (a reading of
+        // exactly zero tells nothing: the prior alone).
         const AxisK e = f.k();
-        const double wd = 1.0 / (e.sigma * e.sigma), wp = 1.0 / (k_sigma * k_sigma);
-        k[s][a] = std::isfinite(wd) ? (wd * e.k + wp * k0) / (wd + wp) : k0;
+        const double wd = std::isfinite(e.k) && e.sigma > 0 ? 1.0 / (e.sigma * e.sigma) : 0.0;
+        const double wp = 1.0 / (k_sigma * k_sigma);
+        k[s][a] = wd > 0 ? (wd * e.k + wp * k0) / (wd + wp) : k0;
       }
     UnitCalibration& u = cal.units[unit];
     u.k_per_C = k;

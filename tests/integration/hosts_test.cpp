@@ -218,12 +218,15 @@ TEST(Hosts, ThreeHostsInEveryDiscoveryModeGiveTheSingleHostsSkeleton) {
   const HostRun& one = one_host();
   const AngleMatch m1 = compare_angles(one.angles, body().replay);
   ASSERT_EQ(m1.mismatch, "") << one.log;
-  // Readings travel as float: the body's angles agree with replay's to 3e-3°
-  // (2.2e-3° the worst, with the hips' units turned on the thigh).
-  EXPECT_LE(m1.worst_theta_deg, 3e-3);
-  std::printf("one host: %zu angles, at most %.2g deg from replay's; transit p50/p99: raw %ld/%ld us, calibrated "
-              "%ld/%ld us, angles %ld/%ld us\n",
-              m1.rows, m1.worst_theta_deg, one.latency.at("calibration").first, one.latency.at("calibration").second,
+  // Readings travel as float, rounded by at most 6e-8 of themselves: up to
+  // 3e-4 µT, 7.5e-4 of their σ (0.4 µT and more). A solve of the 60 readings
+  // of a pair moves by at most sqrt(60) times that of its own σ, 6e-3 σ,
+  // when every rounding leans the same way (measured: 1.3e-3 σ, 3e-3° on a
+  // hip). Anything else, another calibration say, moves it by far more.
+  EXPECT_LE(m1.worst_theta_in_sigma, 6e-3);
+  std::printf("one host: %zu angles, at most %.2g deg (%.2g sigma) from replay's; transit p50/p99: raw %ld/%ld us, "
+              "calibrated %ld/%ld us, angles %ld/%ld us\n",
+              m1.rows, m1.worst_theta_deg, m1.worst_theta_in_sigma, one.latency.at("calibration").first, one.latency.at("calibration").second,
               one.latency.at("tracking").first, one.latency.at("tracking").second, one.latency.at("body_model").first,
               one.latency.at("body_model").second);
   const auto single = skeleton_rows(one.skeleton);

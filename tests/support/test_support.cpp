@@ -316,8 +316,8 @@ std::string make_security_domain(const std::string& dir) {
 AngleMatch compare_angles(const std::string& a_csv, const std::string& b_csv) {
   // Rows by (time, joint): a recorder writes the joints of one frame time in
   // the order they arrived.
-  std::map<std::pair<long long, std::string>, double> b;
-  for (const auto& r : read_angles(b_csv)) b[{std::llround(r.t_s * 1e6), r.joint}] = r.theta_deg;
+  std::map<std::pair<long long, std::string>, AngleRow> b;
+  for (const auto& r : read_angles(b_csv)) b.emplace(std::make_pair(std::llround(r.t_s * 1e6), r.joint), r);
   AngleMatch m;
   size_t rows = 0;
   for (const auto& r : read_angles(a_csv)) {
@@ -330,7 +330,10 @@ AngleMatch compare_angles(const std::string& a_csv, const std::string& b_csv) {
       continue;
     }
     ++m.rows;
-    m.worst_theta_deg = std::max(m.worst_theta_deg, std::abs(r.theta_deg - it->second));
+    const double d = std::abs(r.theta_deg - it->second.theta_deg);
+    m.worst_theta_deg = std::max(m.worst_theta_deg, d);
+    if (it->second.sigma_theta_deg && *it->second.sigma_theta_deg > 0)
+      m.worst_theta_in_sigma = std::max(m.worst_theta_in_sigma, d / *it->second.sigma_theta_deg);
   }
   if (m.mismatch.empty() && rows != b.size())
     m.mismatch = std::to_string(rows) + " rows against " + std::to_string(b.size());

@@ -164,6 +164,7 @@ std::string make_security_domain(const std::string& dir);
 struct AngleMatch {
   size_t rows = 0;
   double worst_theta_deg = 0.0;
+  double worst_theta_in_sigma = 0.0;  // the largest |Δθ| / σθ of b's row (rows with a σ)
   std::string mismatch;
 };
 AngleMatch compare_angles(const std::string& a_csv, const std::string& b_csv);
