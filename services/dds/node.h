@@ -2,6 +2,7 @@
 // The one place besides the service mains that speaks Fast DDS: a node's
 // participant, the topics of SPEC §6 with their QoS, typed writers and
 // readers, and the shutdown signal. The stage libraries never include it.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -338,25 +340,32 @@ class Reader : private fdds::DataReaderListener {
  private:
   void on_data_available(fdds::DataReader* reader) override {
     // Each transport has its own receive thread: take and queue under one
-    // lock, so that samples keep the order the reader holds them in.
+    // lock. A backlog is taken instance by instance (key by key), so the
+    // samples of one take are put back in the order they were written:
+    // by their source time stamp, then their writer's sequence number.
     std::lock_guard<std::mutex> lock(mutex_);
     Sample s;
     fdds::SampleInfo info;
-    bool any = false;
+    taken_.clear();
     while (reader->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      taken_.push_back({{info.source_timestamp.to_ns(), info.sample_identity.sequence_number().to64long()}, s});
+      if (latency_us_.size() < kMaxLatencies)
+        latency_us_.push_back(static_cast<float>(
+            static_cast<double>(info.reception_timestamp.to_ns() - info.source_timestamp.to_ns()) * 1e-3));
+    }
+    if (taken_.empty()) return;
+    std::stable_sort(taken_.begin(), taken_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto& t : taken_) {
       if (queue_.size() >= kMaxQueued) {
         queue_.pop_front();
         ++overflowed_;
       }
-      queue_.push_back(s);
+      queue_.push_back(std::move(t.second));
       ++received_;
-      if (latency_us_.size() < kMaxLatencies)
-        latency_us_.push_back(static_cast<float>(
-            static_cast<double>(info.reception_timestamp.to_ns() - info.source_timestamp.to_ns()) * 1e-3));
-      any = true;
     }
-    if (any) ready_.notify_one();
+    taken_.clear();
+    ready_.notify_one();
   }
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& st) override { lost_ = st.total_count; }
   void on_requested_incompatible_qos(fdds::DataReader* r, const fdds::RequestedIncompatibleQosStatus& st) override {
@@ -372,6 +381,8 @@ class Reader : private fdds::DataReaderListener {
   mutable std::mutex mutex_;
   std::condition_variable ready_;
   std::deque<Sample> queue_;
+  // One take's samples by (source time stamp ns, writer's sequence number).
+  std::vector<std::pair<std::pair<int64_t, uint64_t>, Sample>> taken_;
   std::vector<float> latency_us_;
   std::atomic<long> received_{0}, popped_{0}, lost_{0}, rejected_{0}, overflowed_{0};
 };
