@@ -346,7 +346,6 @@ class Reader : private fdds::DataReaderListener {
     std::lock_guard<std::mutex> lock(mutex_);
     Sample s;
     fdds::SampleInfo info;
-    taken_.clear();
     while (reader->take_next_sample(&s, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       taken_.push_back({{info.source_timestamp.to_ns(), info.sample_identity.sequence_number().to64long()}, s});

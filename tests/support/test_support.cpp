@@ -317,7 +317,7 @@ AngleMatch compare_angles(const std::string& a_csv, const std::string& b_csv) {
   // Rows by (time, joint): a recorder writes the joints of one frame time in
   // the order they arrived.
   std::map<std::pair<long long, std::string>, AngleRow> b;
-  for (const auto& r : read_angles(b_csv)) b.emplace(std::make_pair(std::llround(r.t_s * 1e6), r.joint), r);
+  for (const auto& r : read_angles(b_csv)) b.insert_or_assign({std::llround(r.t_s * 1e6), r.joint}, r);
   AngleMatch m;
   size_t rows = 0;
   for (const auto& r : read_angles(a_csv)) {
