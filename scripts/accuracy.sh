@@ -93,6 +93,7 @@ beyond=(
   "elbow elbow_sweep_real elbow 15 fit"
   "knee knee_gait_real knee 15 fit"
   "shoulder shoulder_random_real shoulder 15 fit"
+  "elbow elbow_skin elbow 14:29 rig skin"
   "elbow elbow_sweep_real_skin elbow 14:29 fit skin"
   "knee knee_gait_real_skin knee 14:29 fit skin"
 )

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <tuple>
 
 #include "common/error.h"
 #include "common/geometry.h"
@@ -18,7 +20,10 @@ constexpr double kGaugeWeight = 1e8;
 struct CentreSolve {
   Eigen::Vector3d c1, c2;
   Eigen::Matrix<double, 6, 6> covariance;
-  double rms_mm;
+  double rms_mm, chi2, dof;
+  // −2 log of the poses' likelihood: χ² plus the log-determinants of the
+  // residuals' covariances, which move with c2 too.
+  double nll;
 };
 
 // c1 − R_i c2 = t_i in every frame, each weighted by the inverse covariance
@@ -55,18 +60,58 @@ CentreSolve solve_centres(const std::vector<PoseSample>& poses, const Eigen::Vec
     const Eigen::Matrix<double, 6, 1> x = h.ldlt().solve(b);
     out.c1 = x.head<3>();
     out.c2 = c2 = x.tail<3>();
-    double chi2 = 0, sum2 = 0;
+    double chi2 = 0, sum2 = 0, log_det = 0;
     for (size_t i = 0; i < poses.size(); ++i) {
       const Eigen::Vector3d r = out.c1 - poses[i].s2_in_s1.R * out.c2 - poses[i].s2_in_s1.t;
       chi2 += r.dot(weights[i] * r);
       sum2 += r.squaredNorm();
+      log_det -= std::log(weights[i].determinant());
     }
+    out.nll = chi2 + log_det;
     out.rms_mm = std::sqrt(sum2 / static_cast<double>(poses.size()));
+    out.chi2 = chi2;
     // Scaled by χ²/dof where the poses scatter more than their covariance says.
-    const double dof = 3.0 * static_cast<double>(poses.size()) - (axis ? 5.0 : 6.0);
-    out.covariance = h.inverse() * (pass > 0 ? std::max(1.0, chi2 / dof) : 1.0);
+    out.dof = 3.0 * static_cast<double>(poses.size()) - (axis ? 5.0 : 6.0);
+    out.covariance = h.inverse() * (pass > 0 ? std::max(1.0, chi2 / out.dof) : 1.0);
   }
   return out;
+}
+
+// The hinge's poses with each rotation turned back by its skin turn
+// s α / (1 + s) about the axis, α its angle from the model's zero: what
+// the bone's arc, θ = α / (1 + s), gives (JointKinematics::hinge_pose).
+std::vector<PoseSample> on_the_arc(const std::vector<PoseSample>& poses, const std::vector<double>& alpha,
+                                   const Eigen::Vector3d& axis, double skin_turn) {
+  std::vector<PoseSample> out = poses;
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i].s2_in_s1.R = Eigen::AngleAxisd(-skin_turn * alpha[i] / (1.0 + skin_turn), axis).toRotationMatrix() *
+                        out[i].s2_in_s1.R;
+  return out;
+}
+
+// The skin turn that fits the hinge's poses best (least χ² of the centres'
+// solve: golden section over ±kMaxSkinTurn), and its σ from the χ²'s
+// curvature there, scaled as the centres' covariance is.
+constexpr double kSkinTurnTolerance = 1e-5;
+std::pair<double, double> fit_skin_turn(const std::vector<PoseSample>& poses, const std::vector<double>& alpha,
+                                        const Eigen::Vector3d& axis, const Eigen::Vector3d& nominal_c1) {
+  auto chi2 = [&](double s) { return solve_centres(on_the_arc(poses, alpha, axis, s), &axis, nominal_c1).nll; };
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double lo = -kMaxSkinTurn, hi = kMaxSkinTurn;
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = chi2(x1), f2 = chi2(x2);
+  while (hi - lo > kSkinTurnTolerance) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = chi2(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = chi2(x2);
+    }
+  }
+  const double s = (lo + hi) / 2.0, h = 1e-3;
+  const CentreSolve at = solve_centres(on_the_arc(poses, alpha, axis, s), &axis, nominal_c1);
+  const double curvature = (chi2(s + h) + chi2(s - h) - 2.0 * at.nll) / (h * h);  // d²(−2 log L)/ds² = 2 / σ²
+  const double sigma = curvature > 0 ? std::sqrt(2.0 / curvature * std::max(1.0, at.chi2 / at.dof))
+                                     : std::numeric_limits<double>::infinity();
+  return {s, sigma};
 }
 
 double worst_sigma(const Eigen::Matrix3d& c) {
@@ -129,7 +174,19 @@ JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, 
     m.sigma_axis_deg = rad2deg(std::sqrt(sum2_perp / (2.0 * (n - 1))) / std::sqrt(sum2_along));
     // The model's angle is SPEC §2's θ on average over the motion.
     m.zero_R = Eigen::AngleAxisd(-deg2rad(offset / n), a).toRotationMatrix() * mean;
-    const CentreSolve c = solve_centres(poses, &a, nominal_c1);
+    std::vector<double> alpha;
+    for (const auto& R : Rs) alpha.push_back(rot_log(R * m.zero_R.transpose()).dot(a));
+    // Kept only where the motion resolves it: a short arc is nearly a
+    // straight line, whose radius (the centre) and rate (the skin turn)
+    // trade off, and the free solve's own small biases then decide it.
+    if (fit.range_deg >= kMinSkinTurnRange_deg) {
+      std::tie(fit.skin_turn, fit.sigma_skin_turn) = fit_skin_turn(poses, alpha, a, nominal_c1);
+      if (std::abs(fit.skin_turn) >= kSkinTurnSignificance * fit.sigma_skin_turn) {
+        m.skin_turn = fit.skin_turn;
+        m.sigma_skin_turn = fit.sigma_skin_turn;
+      }
+    }
+    const CentreSolve c = solve_centres(on_the_arc(poses, alpha, a, m.skin_turn), &a, nominal_c1);
     m.centre_s1_mm = c.c1;
     m.centre_s2_mm = c.c2;
     m.rms_mm = c.rms_mm;
@@ -159,16 +216,24 @@ JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, 
 
 std::string describe(const Joint& joint, const JointFit& fit) {
   const JointKinematics& m = fit.model;
-  char buf[512];
-  if (m.dof == 1)
+  char buf[640];
+  if (m.dof == 1) {
+    char skin[160];
+    if (fit.sigma_skin_turn == 0.0)
+      std::snprintf(skin, sizeof skin, "skin turn not fitted (the hinge turned less than %.0f°)", kMinSkinTurnRange_deg);
+    else if (m.skin_turn != 0.0)
+      std::snprintf(skin, sizeof skin, "skin turn %.4f ±%.4f per turn", fit.skin_turn, fit.sigma_skin_turn);
+    else
+      std::snprintf(skin, sizeof skin, "skin turn %.4f ±%.4f per turn (within %.0fσ of 0: not kept)", fit.skin_turn,
+                    fit.sigma_skin_turn, kSkinTurnSignificance);
     std::snprintf(buf, sizeof buf,
                   "%s: hinge axis [%.4f %.4f %.4f] ±%.3f° (%.2f° from z of S1), a point on it (%.2f, %.2f, %.2f) mm "
-                  "±%.2f mm (%.2f mm from the nominal axis); turned through %.1f° in %ld frames, poses %.3f mm RMS "
-                  "about the model",
+                  "±%.2f mm (%.2f mm from the nominal axis), %s; turned through %.1f° in %ld frames, poses %.3f mm "
+                  "RMS about the model",
                   joint.id.c_str(), m.axis_s1.x(), m.axis_s1.y(), m.axis_s1.z(), m.sigma_axis_deg, fit.axis_off_deg,
                   m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z(), m.sigma_centre_mm, fit.centre_off_mm,
-                  fit.range_deg, m.frames, m.rms_mm);
-  else
+                  skin, fit.range_deg, m.frames, m.rms_mm);
+  } else {
     std::snprintf(buf, sizeof buf,
                   "%s: ball centre (%.2f, %.2f, %.2f) mm in S1 ±%.2f mm (%.2f mm from the nominal), (%.2f, %.2f, %.2f) "
                   "mm in S2; turned %.1f°/%.1f° RMS about its two main axes in %ld frames, poses %.3f mm RMS about "
@@ -176,6 +241,7 @@ std::string describe(const Joint& joint, const JointFit& fit) {
                   joint.id.c_str(), m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z(), m.sigma_centre_mm,
                   fit.centre_off_mm, m.centre_s2_mm.x(), m.centre_s2_mm.y(), m.centre_s2_mm.z(), fit.range_deg,
                   fit.second_range_deg, m.frames, m.rms_mm);
+  }
   return buf;
 }
 

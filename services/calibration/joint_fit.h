@@ -28,6 +28,10 @@ struct PoseSample {
 constexpr double kMinHingeRange_deg = 20.0;
 constexpr double kMinBallSpread_deg = 8.0;
 constexpr long kMinJointFrames = 50;
+// A hinge's skin turn (JointKinematics::skin_turn) is fitted where it turned
+// through this much, and kept where it is this many σ from 0.
+constexpr double kMinSkinTurnRange_deg = 100.0;
+constexpr double kSkinTurnSignificance = 5.0;
 
 struct JointFit {
   JointKinematics model;
@@ -38,6 +42,9 @@ struct JointFit {
   // The motion's range: a hinge's turn (deg); a ball joint's RMS turn about
   // its first and second axes (deg).
   double range_deg = 0.0, second_range_deg = 0.0;
+  // A hinge's skin turn as fitted and its σ (0, 0 when not fitted); the
+  // model keeps it where it is significant.
+  double skin_turn = 0.0, sigma_skin_turn = 0.0;
 };
 
 // Throws Error naming `source` and the joint when fewer than

@@ -172,6 +172,10 @@ JointKinematics read_joint_model(const YamlContext& y, const YAML::Node& m, cons
     if (!((jk.zero_R.transpose() * jk.zero_R - Eigen::Matrix3d::Identity()).norm() < 1e-6) ||
         !(jk.zero_R.determinant() > 0))
       y.fail(r, k + ".zero_R", "not a rotation");
+    jk.skin_turn = y.number_or(m, "skin_turn", k + ".skin_turn", 0.0);
+    if (!(std::abs(jk.skin_turn) <= kMaxSkinTurn))
+      y.fail(m["skin_turn"], k + ".skin_turn", "beyond ±" + format_double(kMaxSkinTurn) + " (turns per turn)");
+    jk.sigma_skin_turn = y.number_or(m, "sigma_skin_turn", k + ".sigma_skin_turn", 0.0);
   }
   jk.sigma_centre_mm = y.number_or(m, "sigma_centre_mm", k + ".sigma_centre_mm", 0.0);
   jk.sigma_axis_deg = y.number_or(m, "sigma_axis_deg", k + ".sigma_axis_deg", 0.0);
@@ -312,6 +316,7 @@ std::string calibration_yaml(const Calibration& cal) {
       out += "      zero_R: [";
       for (int j = 0; j < 9; ++j) put(out, "%s%.12f", j ? ", " : "", m.zero_R(j / 3, j % 3));
       out += "]\n";
+      put(out, "      skin_turn: %.8f\n      sigma_skin_turn: %.8f\n", m.skin_turn, m.sigma_skin_turn);
     }
     put(out, "      sigma_centre_mm: %.6f\n      sigma_axis_deg: %.6f\n      rms_mm: %.6f\n      frames: %ld\n",
         m.sigma_centre_mm, m.sigma_axis_deg, m.rms_mm, m.frames);

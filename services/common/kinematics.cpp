@@ -8,9 +8,14 @@ Eigen::Vector3d JointGeometry::centre() const {
   return dof == 1 ? Eigen::Vector3d(-h_mm, D_mm / 2, 0) : Eigen::Vector3d(0, D_mm / 2, -h_mm);
 }
 
+Eigen::Matrix3d JointKinematics::hinge_arc(double angle_rad) const {
+  return Eigen::AngleAxisd(angle_rad, axis_s1).toRotationMatrix() * zero_R;
+}
+
 Pose JointKinematics::hinge_pose(double angle_rad) const {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(angle_rad, axis_s1).toRotationMatrix() * zero_R;
-  return {R, centre_s1_mm - R * centre_s2_mm};
+  const Eigen::Matrix3d arc = hinge_arc(angle_rad);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(skin_turn * angle_rad, axis_s1).toRotationMatrix() * arc;
+  return {R, centre_s1_mm - arc * centre_s2_mm};
 }
 
 namespace {

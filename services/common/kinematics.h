@@ -43,18 +43,30 @@ struct JointGeometry {
 // for a hinge its axis, the same in both. The pose of S2 in S1 then follows
 // from the joint's rotation alone: a hinge's one angle about the axis, a
 // ball joint's rotation about the centre.
+// The largest skin turn a hinge's model may have (JointKinematics).
+inline constexpr double kMaxSkinTurn = 0.3;
+
 struct JointKinematics {
   int dof = 1;
   Eigen::Vector3d centre_s1_mm = Eigen::Vector3d::Zero(), centre_s2_mm = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_s1 = Eigen::Vector3d::UnitZ();      // hinge: unit axis, in S1
   Eigen::Matrix3d zero_R = Eigen::Matrix3d::Identity();    // hinge: R12 at the model's angle 0
+  // Hinge: the distal unit's turn on the skin per radian of the joint's
+  // angle (Sec. 3.5.2): it turns by (1 + skin_turn) θ about the axis while
+  // it rides on the bone's arc, by θ, about the axis's points. 0 for a unit
+  // that turns with its bone, and for a ball joint.
+  double skin_turn = 0.0, sigma_skin_turn = 0.0;
   // The fit's: 1σ of the centre (mm, its worst direction) and of the axis
   // (deg), RMS of the poses about the model (mm), frames used.
   double sigma_centre_mm = 0.0, sigma_axis_deg = 0.0, rms_mm = 0.0;
   long frames = 0;
 
-  // Hinge: the pose at the model's angle (rad) about the axis.
+  // Hinge: the pose at the model's angle θ (rad): R12 = exp(((1 + skin_turn)
+  // θ) [a]×) zero_R, t12 = c1 − exp(θ [a]×) zero_R c2.
   Pose hinge_pose(double angle_rad) const;
+  // Hinge: the bone's part of it, exp(θ [a]×) zero_R: R12 as a unit that
+  // turns with its bone would see it, whose SPEC §2 angle is the joint's.
+  Eigen::Matrix3d hinge_arc(double angle_rad) const;
   // Ball: the pose whose rotation is R, its translation from the centre.
   Pose ball_pose(const Eigen::Matrix3d& R) const { return {R, centre_s1_mm - R * centre_s2_mm}; }
 };

@@ -38,8 +38,9 @@ inline Pose constrained_pose(const JointKinematics& k, const Eigen::Matrix3d& R0
                              ParameterJacobian* d_rotation = nullptr, ParameterJacobian* d_translation = nullptr) {
   if (k.dof == 1) {
     const Pose p = k.hinge_pose(q[0]);
-    if (d_rotation) *d_rotation = p.R.transpose() * k.axis_s1;                // R(θ+δ) = R exp(δ [Rᵀa]×)
-    if (d_translation) *d_translation = -k.axis_s1.cross(p.R * k.centre_s2_mm);  // t = c1 − R c2
+    // R(θ+δ) = R exp((1 + s) δ [Rᵀa]×); t = c1 − A c2 with A c2 = c1 − t.
+    if (d_rotation) *d_rotation = (1.0 + k.skin_turn) * (p.R.transpose() * k.axis_s1);
+    if (d_translation) *d_translation = k.axis_s1.cross(p.t - k.centre_s1_mm);
     return p;
   }
   const Eigen::Vector3d w(q[0], q[1], q[2]);
@@ -50,6 +51,12 @@ inline Pose constrained_pose(const JointKinematics& k, const Eigen::Matrix3d& R0
     if (d_translation) *d_translation = p.R * skew(k.centre_s2_mm) * jr;
   }
   return p;
+}
+
+// The rotation whose SPEC §2 angles are the joint's at `q`: a hinge's
+// bone arc (its skin turn left out), a ball joint's R12.
+inline Eigen::Matrix3d joint_rotation(const JointKinematics& k, const Eigen::Matrix3d& R0, const double* q) {
+  return k.dof == 1 ? k.hinge_arc(q[0]) : constrained_pose(k, R0, q).R;
 }
 
 inline int constrained_parameters(const JointKinematics& k) { return k.dof == 1 ? 1 : 3; }

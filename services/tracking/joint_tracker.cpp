@@ -226,20 +226,20 @@ std::optional<JointEstimate> JointTracker::constrained_update(const std::vector<
   if (best->dof > 0 && e.chi2_per_dof * best->dof > chi2_quantile(best->dof, kResidualConfidence))
     e.quality |= kQualityResidual;
   previous_ = e.s2_in_s1;
-  e.angles = joint_angles(joint_, e.s2_in_s1.R);
+  const int n = constrained_parameters(*kinematics_);
+  const Eigen::Matrix3d R0 =
+      n == 1 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity()) : Eigen::Matrix3d(best->pose.R * rot_vec(best->q).transpose());
+  e.angles = joint_angles(joint_, n == 1 ? kinematics_->hinge_arc(best->q[0]) : best->pose.R);
   // SPEC §2's angles' σ from the model parameters' covariance at the
   // estimate (the solve's own Jacobian), through their derivatives.
-  const int n = constrained_parameters(*kinematics_);
   Eigen::Matrix<double, 2, Eigen::Dynamic> G(2, n);
   constexpr double kStep = 1e-6;  // rad
   for (int j = 0; j < n; ++j) {
     Eigen::Vector3d plus = best->q, minus = best->q;
     plus[j] += kStep;
     minus[j] -= kStep;
-    const Eigen::Matrix3d R0 =
-        n == 1 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity()) : Eigen::Matrix3d(best->pose.R * rot_vec(best->q).transpose());
-    const Angles ap = joint_angles(joint_, constrained_pose(*kinematics_, R0, plus.data()).R);
-    const Angles am = joint_angles(joint_, constrained_pose(*kinematics_, R0, minus.data()).R);
+    const Angles ap = joint_angles(joint_, joint_rotation(*kinematics_, R0, plus.data()));
+    const Angles am = joint_angles(joint_, joint_rotation(*kinematics_, R0, minus.data()));
     G(0, j) = wrap_deg(ap.theta_deg - am.theta_deg) / (2 * kStep);
     G(1, j) = wrap_deg(ap.phi_deg - am.phi_deg) / (2 * kStep);
   }
@@ -305,7 +305,7 @@ std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(co
   double q[3] = {0, 0, 0};
   Eigen::Matrix3d R0 = start.R;
   if (n == 1) {
-    q[0] = rot_log(start.R * k.zero_R.transpose()).dot(k.axis_s1);
+    q[0] = rot_log(start.R * k.zero_R.transpose()).dot(k.axis_s1) / (1.0 + k.skin_turn);
     R0.setIdentity();
   }
   Eigen::Vector3d f1 = g1_0, f2 = g2_0;

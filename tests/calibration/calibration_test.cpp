@@ -162,6 +162,34 @@ TEST(CalibrationFile, KeepsAFittedMagnetsMomentAndCentre) {
   EXPECT_THAT(test::error_of([&] { far.check_against(rig); }), HasSubstr("units.elbow_d.magnet.position_mm"));
 }
 
+// A hinge's model with its skin turn comes back from the file; a file from
+// before the skin turn (no key) loads with none; a turn beyond kMaxSkinTurn
+// is refused, naming the key.
+TEST(CalibrationFile, KeepsAHingesSkinTurn) {
+  Calibration cal;
+  JointKinematics& k = cal.joint_models["elbow"];
+  k.centre_s1_mm = Eigen::Vector3d(-25.1, 18.2, 0.1);
+  k.centre_s2_mm = Eigen::Vector3d(24.9, 17.7, -0.2);
+  k.zero_R = rot_z(180.0);
+  k.skin_turn = 0.1037;
+  k.sigma_skin_turn = 0.01;
+  const std::string path = test::scratch_dir("cal_skin_turn") + "/cal.yaml";
+  save_calibration(cal, path);
+  const Calibration back = load_calibration(path);
+  EXPECT_NEAR(back.joint_models.at("elbow").skin_turn, 0.1037, 1e-8);
+  EXPECT_NEAR(back.joint_models.at("elbow").sigma_skin_turn, 0.01, 1e-8);
+  EXPECT_LT((back.joint_models.at("elbow").hinge_pose(1.2).t - k.hinge_pose(1.2).t).norm(), 1e-5);
+  std::string text = test::read_file(path);
+  const size_t at = text.find("      skin_turn:");
+  ASSERT_NE(at, std::string::npos) << text;
+  const std::string without = text.substr(0, at) + text.substr(text.find('\n', at) + 1);
+  EXPECT_EQ(parse_calibration(without, "old.yaml").joint_models.at("elbow").skin_turn, 0.0);
+  std::string beyond = text;
+  beyond.replace(at, text.find('\n', at) - at, "      skin_turn: 0.45");
+  EXPECT_THAT(test::error_of([&] { parse_calibration(beyond, "far.yaml"); }),
+              HasSubstr("joints.elbow.model.skin_turn"));
+}
+
 }  // namespace
 }  // namespace magdot::calibration
 

@@ -1,5 +1,5 @@
-// Joint calibration from poses: a hinge's axis and a point on it, a ball
-// joint's centre, recovered from noisy poses of a known joint within their
+// Joint calibration from poses: a hinge's axis, a point on it and its skin
+// turn, a ball joint's centre, recovered from noisy poses of a known joint within their
 // stated uncertainty; motions that do not excite the model are refused by
 // name.
 #include "calibration/joint_fit.h"
@@ -85,6 +85,36 @@ TEST(JointFit, FindsAHingesAxisAndAPointOnItWithinTheirSigma) {
   EXPECT_NEAR(fit.range_deg, 120.0, 2.0);
   EXPECT_NEAR(fit.axis_off_deg, rad2deg(std::acos(truth.axis_s1.z())), 0.3);
   EXPECT_LT(m.rms_mm, 0.5);  // the poses' noise: 0.15 mm per axis, 0.004 rad at some 30 mm
+  // A unit that turns with its bone keeps no skin turn.
+  EXPECT_GT(fit.sigma_skin_turn, 0.0);
+  EXPECT_EQ(m.skin_turn, 0.0) << fit.skin_turn << " ± " << fit.sigma_skin_turn;
+}
+
+// A unit that turns on the skin by 10 % of the flexion: the fit finds the
+// turn within its σ, and the model's angle is the bone's arc again; over a
+// short arc (60°) the turn is not fitted, for it trades off against the
+// arc's radius there.
+TEST(JointFit, FindsAHingesSkinTurnWhereTheMotionResolvesIt) {
+  JointKinematics truth = hinge_truth();
+  truth.skin_turn = 0.1;
+  std::vector<Eigen::Vector3d> angles;
+  for (int i = 0; i < 1500; ++i) angles.emplace_back(deg2rad(60.0 - 60.0 * std::cos(0.01 * i)), 0, 0);
+  const JointFit fit = fit_joint_kinematics(joint(1), JointGeometry{}, poses_of(truth, angles, 11), "motion.csv");
+  std::printf("%s\n", describe(joint(1), fit).c_str());
+  const JointKinematics& m = fit.model;
+  EXPECT_LT(m.sigma_skin_turn, 0.01);
+  EXPECT_NEAR(m.skin_turn, truth.skin_turn, 4.0 * m.sigma_skin_turn);
+  EXPECT_LT(m.rms_mm, 0.5);
+  for (double a : {0.2, 1.0, 2.0}) {
+    EXPECT_LT((m.hinge_pose(a).t - truth.hinge_pose(a).t).norm(), 0.3) << a;
+    EXPECT_NEAR(hinge_angle_deg(m.hinge_arc(a)), hinge_angle_deg(truth.hinge_arc(a)), 0.2) << a;
+  }
+  std::vector<Eigen::Vector3d> short_arc;
+  for (int i = 0; i < 1500; ++i) short_arc.emplace_back(deg2rad(50.0 - 30.0 * std::cos(0.01 * i)), 0, 0);
+  const JointFit s = fit_joint_kinematics(joint(1), JointGeometry{}, poses_of(truth, short_arc, 12), "motion.csv");
+  EXPECT_EQ(s.sigma_skin_turn, 0.0);
+  EXPECT_EQ(s.model.skin_turn, 0.0);
+  EXPECT_NE(describe(joint(1), s).find("skin turn not fitted"), std::string::npos);
 }
 
 TEST(JointFit, FindsABallJointsCentreWithinItsSigma) {

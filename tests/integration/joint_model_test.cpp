@@ -125,19 +125,19 @@ TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
   EXPECT_GT(runs["fit"]["none"].within_2sigma, 0.90);
 }
 
-// Real magnets and skin deformation (elbow_sweep_real_skin): the joint and
-// its magnets calibrated from 14-29 s, then the skin from the holds before
-// it. Fitted with the joint model, the skin's zero and scale are those of
-// the angle it will correct, and both filters go beyond the free bound, here
-// scaled by the skin's scale as the corrected angle's errors are. Fitted
-// before the joint (with the free solve's angle) they are not, and
-// `calibrate joint` says so.
-TEST(JointModel, TheSkinFittedWithTheJointModelKeepsTheFiltersBeyondTheFreeBound) {
-  const auto s = test::simulate_and_calibrate(
-      "joint_model_elbow_skin", "config/rigs/elbow.yaml",
-      test::read_file(test::source_path("config/scenarios/elbow_sweep_real_skin.yaml")));
+// Real magnets and skin deformation (`*_real_skin`: the distal unit turns on
+// the skin by 10 % of the flexion): the joint and its magnets calibrated from
+// 14-29 s, then the skin from the holds before it. The joint calibration
+// finds the unit's skin turn, and the model's angle is the bone's arc; fitted
+// with the joint model, the skin's zero and scale are those of that angle,
+// and both filters go beyond the free bound, here taken to the bone's angle
+// as the output is (skin scale / (1 + skin turn)). Fitted before the joint
+// (with the free solve's angle) they are not, and `calibrate joint` says so.
+void skin_after_the_joint(const std::string& name, const std::string& rig, const std::string& scenario,
+                          const std::string& joint_id) {
+  const auto s = test::simulate_and_calibrate(name, rig, test::read_file(test::source_path(scenario)));
   auto calibrate = [&](const std::string& cal, std::vector<std::string> args) {
-    args.insert(args.end(), {"--rig", s.rig, "--input", s.session, "--joint", "elbow", "--out", cal});
+    args.insert(args.end(), {"--rig", s.rig, "--input", s.session, "--joint", joint_id, "--out", cal});
     const auto r = test::run_magdot(args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     std::printf("%s", r.out.c_str());
@@ -149,25 +149,39 @@ TEST(JointModel, TheSkinFittedWithTheJointModelKeepsTheFiltersBeyondTheFreeBound
     v.insert(v.end(), {"--cal", cal});
     return v;
   };
+  auto number_after = [](const std::string& text, const std::string& key) {
+    const size_t at = text.find(key);
+    EXPECT_NE(at, std::string::npos) << key << " in " << text;
+    return at == std::string::npos ? 0.0 : std::stod(text.substr(at + key.size()));
+  };
   test::CalibratedSession after = s, before = s;
   after.cal = s.dir + "/skin_after.yaml";
   before.cal = s.dir + "/skin_before.yaml";
-  calibrate(after.cal, with(joint, s.cal));
-  const std::string fitted = calibrate(after.cal, with(skin, after.cal)).out;
+  const double turn = number_after(calibrate(after.cal, with(joint, s.cal)).out, "skin turn ");
+  EXPECT_NEAR(turn, 0.1, 0.03);  // the simulator's 10 %
+  const double scale = number_after(calibrate(after.cal, with(skin, after.cal)).out, "scale ");
   calibrate(before.cal, with(skin, s.cal));
   const auto told = calibrate(before.cal, with(joint, before.cal));
-  EXPECT_NE(told.err.find("the skin correction of joint 'elbow' was fitted before its model"), std::string::npos)
+  EXPECT_NE(told.err.find("the skin correction of joint '" + joint_id + "' was fitted before its model"),
+            std::string::npos)
       << told.err;
-  const size_t at = fitted.find("scale ");
-  ASSERT_NE(at, std::string::npos) << fitted;
-  const double scale = std::stod(fitted.substr(at + 6));
-  const double free_bound = scale * bound(s, {"--model", "free"});
+  const double free_bound = scale / (1.0 + turn) * bound(s, {"--model", "free"});
   const Replayed causal = replay(after, "joint", "causal", "29"), full = replay(after, "joint", "full", "29");
   const Replayed full_before = replay(before, "joint", "full", "29");
-  std::printf("free bound %.3f (skin scale %.4f)\n", free_bound, scale);
+  std::printf("free bound %.3f (skin scale %.4f, skin turn %.4f)\n", free_bound, scale, turn);
   EXPECT_LT(causal.rmse, 0.85 * free_bound);
   EXPECT_LT(full.rmse, 0.6 * free_bound);
   EXPECT_GT(full_before.rmse, free_bound);
+}
+
+TEST(JointModel, TheSkinFittedWithTheJointModelKeepsTheFiltersBeyondTheFreeBound) {
+  skin_after_the_joint("joint_model_elbow_skin", "config/rigs/elbow.yaml",
+                       "config/scenarios/elbow_sweep_real_skin.yaml", "elbow");
+}
+
+TEST(JointModel, TheKneesSkinTurnKeepsItsFiltersBeyondTheFreeBound) {
+  skin_after_the_joint("joint_model_knee_skin", "config/rigs/knee.yaml", "config/scenarios/knee_gait_real_skin.yaml",
+                       "knee");
 }
 
 TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {

@@ -1,8 +1,8 @@
 // The constrained tracker's cost function: its analytic Jacobians (the pose
 // through the hinge's axis or the ball's centre, and the shared field turned
 // into S2) against central differences (Ceres' GradientChecker), on either
-// unit, for a hinge and a ball joint, with a unit's own background and with
-// the shared field.
+// unit, for a hinge (with and without a skin turn) and a ball joint, with a
+// unit's own background and with the shared field.
 #include "tracking/constrained_residual.h"
 
 #include <gtest/gtest.h>
@@ -17,10 +17,12 @@ struct Case {
   int dof;
   bool on_proximal;
   bool shared;
+  double skin_turn = 0.0;
 };
 
-JointKinematics kinematics(int dof) {
+JointKinematics kinematics(int dof, double skin_turn = 0.0) {
   JointKinematics k;
+  k.skin_turn = skin_turn;
   k.dof = dof;
   k.axis_s1 = Eigen::Vector3d(0.05, -0.03, 1.0).normalized();
   k.zero_R = rot_z(181.0) * rot_x(2.0);
@@ -37,7 +39,7 @@ TEST_P(ConstrainedResidualJacobians, AgreeWithCentralDifferences) {
   const Unit& side = rig.units[c.on_proximal ? 0 : 1];
   const Magnet& partner = rig.units[c.on_proximal ? 1 : 0].magnet;
   const auto readings = test::readings_of(side);
-  const JointKinematics k = kinematics(c.dof);
+  const JointKinematics k = kinematics(c.dof, c.skin_turn);
   BackgroundModel bg;
   bg.shared = c.shared;
   bg.reference_uT = Eigen::Vector3d(12.0, -30.0, 21.0);
@@ -51,9 +53,11 @@ TEST_P(ConstrainedResidualJacobians, AgreeWithCentralDifferences) {
 INSTANTIATE_TEST_SUITE_P(Models, ConstrainedResidualJacobians,
                          ::testing::Values(Case{1, true, false}, Case{1, false, false}, Case{1, true, true},
                                            Case{1, false, true}, Case{2, true, false}, Case{2, false, false},
-                                           Case{2, true, true}, Case{2, false, true}),
+                                           Case{2, true, true}, Case{2, false, true}, Case{1, true, false, 0.12},
+                                           Case{1, false, true, -0.08}),
                          [](const auto& info) {
                            return std::string(info.param.dof == 1 ? "Hinge" : "Ball") +
+                                  (info.param.skin_turn != 0.0 ? "SkinTurn" : "") +
                                   (info.param.on_proximal ? "Proximal" : "Distal") +
                                   (info.param.shared ? "SharedField" : "OwnBackground");
                          });
@@ -74,6 +78,25 @@ TEST(ConstrainedPose, KeepsTheCentreAndTheAxisFixedInBothFrames) {
         EXPECT_NEAR(rot_log(p.R * k.zero_R.transpose()).dot(k.axis_s1), a, 1e-12);
       }
     }
+  }
+}
+
+// With a skin turn s the unit turns by (1 + s) θ while its point on the
+// axis stays where the bone's arc, by θ, puts it; the joint's angle is
+// the arc's.
+TEST(ConstrainedPose, AHingesSkinTurnTurnsTheUnitBeyondItsArc) {
+  const double s = 0.1;
+  const JointKinematics k = kinematics(1, s);
+  const Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
+  for (double a : {-0.8, 0.4, 1.9}) {
+    const double q[3] = {a, 0.0, 0.0};
+    const Pose p = constrained_pose(k, R0, q);
+    EXPECT_NEAR(rot_log(p.R * k.zero_R.transpose()).dot(k.axis_s1), (1.0 + s) * a, 1e-12);
+    EXPECT_LT((p.t + k.hinge_arc(a) * k.centre_s2_mm - k.centre_s1_mm).norm(), 1e-9);
+    EXPECT_NEAR(rot_log(joint_rotation(k, R0, q) * k.zero_R.transpose()).dot(k.axis_s1), a, 1e-12);
+    // A point off the axis on the unit does not stay on the arc.
+    const Eigen::Vector3d off = k.centre_s2_mm + Eigen::Vector3d(5.0, 0.0, 0.0);
+    EXPECT_GT((p.apply(off) - (p.t + k.hinge_arc(a) * off)).norm(), 0.1);
   }
 }
 
