@@ -125,9 +125,12 @@ ratio() {  # "a[/b]" over "c[/d]"
   echo "The \`_skin\` scenarios deform the skin too (the distal unit turns on it by 10 % of the"
   echo "flexion and sits 3° off after mounting) and start with two holds: the joint is calibrated"
   echo "from 14–29 s, then \`calibrate skin\` fits the holds (0° at 1–5 s, 90° at 9–13 s) with the"
-  echo "joint model, which moves the angle's zero and scale, and the evaluation starts at 29 s."
-  echo "Their bounds are those of the measured angle: the skin scale (0.90–0.95) shrinks the"
-  echo "corrected angle's errors and bound alike, so their ratios read 5–10 % low."
+  echo "joint model (the free solve's column with its own, from the same holds), and the"
+  echo "evaluation starts at 29 s. The joint calibration finds the unit's turn on the skin"
+  echo "(\`docs/calibration.md\`), and the joint model's angle is the bone's. Their bounds are"
+  echo "those of the measured angle, the units' turn, which is the bone's and the skin's"
+  echo "(1.1 × the bone's here): taken to the bone's angle they are 10 % lower, and so the"
+  echo "ratios read 10 % low."
   echo
   echo "| scenario | free bound | free | joint bound | joint+field bound | joint model | causal (bound) | full (bound) | causal / free bound | full / free bound | within 2σ: joint, causal, full |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
@@ -147,6 +150,12 @@ for c in "${beyond[@]}"; do
     *:*) window=(--from "${win%%:*}" --to "${win##*:}"); skip=${win##*:} ;;
     *) window=(--to "$win") ;;
   esac
+  free_cal="$d/cal.yaml"
+  if [ "${skin:-}" = skin ]; then  # the free solve's own skin correction, for its column
+    free_cal="$d/cal_free.yaml"
+    "$magdot" calibrate skin --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
+      --zero 1:5 --landmark 9:13:90 --out "$free_cal" >&2
+  fi
   "$magdot" calibrate joint --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
     "${window[@]}" "${fit[@]}" --out "$d/cal.yaml" >&2
   if [ "${skin:-}" = skin ]; then
@@ -156,7 +165,8 @@ for c in "${beyond[@]}"; do
   declare -A q=()
   for run in free:none joint:none joint:causal joint:full; do
     m=${run%%:*}; f=${run##*:}
-    "$magdot" replay --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --model "$m" --smooth "$f" \
+    c="$d/cal.yaml"; [ "$m" = free ] && c=$free_cal
+    "$magdot" replay --rig "$r" --cal "$c" --input "$d/session.csv" --model "$m" --smooth "$f" \
       --out "$d/$m-$f.csv" > "$d/$m-$f.out"
     "$magdot" eval --truth "$d/truth.csv" --angles "$d/$m-$f.csv" --skip "$skip" > "$d/$m-$f.eval"
     q[$f]=$(sed -n 's/.*motion noise \([0-9.e+-]*\).*/\1/p' "$d/$m-$f.out")

@@ -14,8 +14,9 @@ Eigen::Matrix3d JointKinematics::hinge_arc(double angle_rad) const {
 
 Pose JointKinematics::hinge_pose(double angle_rad) const {
   const Eigen::Matrix3d arc = hinge_arc(angle_rad);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(skin_turn * angle_rad, axis_s1).toRotationMatrix() * arc;
-  return {R, centre_s1_mm - arc * centre_s2_mm};
+  const Pose on_arc{arc, centre_s1_mm - arc * centre_s2_mm};
+  if (skin_turn == 0.0) return on_arc;
+  return {Eigen::AngleAxisd(skin_turn * angle_rad, axis_s1).toRotationMatrix() * arc, on_arc.t};
 }
 
 namespace {

@@ -124,7 +124,9 @@ void add_calibrate_verb(CLI::App& app) {
   };
   auto jo = std::make_shared<JointOpts>();
   auto* jc = cal->add_subcommand(
-      "joint", "Fit a joint's kinematics (a hinge's axis and a point on it, a ball joint's centre) from a free motion");
+      "joint",
+      "Fit a joint's kinematics (a hinge's axis, a point on it and its unit's turn on the skin; a ball joint's centre) "
+      "from a free motion");
   jc->add_option("--rig", jo->rig, "Rig YAML file")->required();
   jc->add_option("--cal", jo->cal, "Calibration to extend (thermal and bias already fitted)")->required();
   jc->add_option("--input", jo->input, "Recording of the joint moved freely (10-20 s: a hinge through its range, a "
