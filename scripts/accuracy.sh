@@ -81,7 +81,8 @@ done
 # (the first 15 s, or the whole session where they do not excite it),
 # then the joint model per frame and through the motion filters.
 # rig scenario joint calibration-window magnets (rig: the rig's; fit: --fit-magnets)
-# [skin: then `calibrate skin` from the holds at 1-5 s and 9-13 s (90°)]
+# [skin: then `calibrate skin` from the holds at 1-5 s and 9-13 s (90°);
+#  skin:PHI the same, the landmark's φ PHI too (a 2-DoF joint)]
 # The window is -, T1 (from 0) or T0:T1; the evaluation starts at its end.
 beyond=(
   "elbow elbow_sweep elbow 15 rig"
@@ -96,6 +97,7 @@ beyond=(
   "elbow elbow_skin elbow 14:29 rig skin"
   "elbow elbow_sweep_real_skin elbow 14:29 fit skin"
   "knee knee_gait_real_skin knee 14:29 fit skin"
+  "shoulder shoulder_random_real_skin shoulder 14:29 fit skin:0"
 )
 bound_of() {  # crlb output → "theta[/phi]" RMS bound
   awk 'NR == 2 {printf "%.3f", $3; if ($5 != "-") printf "/%.3f", $5}' "$1"
@@ -124,13 +126,15 @@ ratio() {  # "a[/b]" over "c[/d]"
   echo "rows marked \"magnets fitted\", those \`calibrate joint --fit-magnets\` found in the same 15 s."
   echo "The \`_skin\` scenarios deform the skin too (the distal unit turns on it by 10 % of the"
   echo "flexion and sits 3° off after mounting) and start with two holds: the joint is calibrated"
-  echo "from 14–29 s, then \`calibrate skin\` fits the holds (0° at 1–5 s, 90° at 9–13 s) with the"
-  echo "joint model (the free solve's column with its own, from the same holds), and the"
-  echo "evaluation starts at 29 s. The joint calibration finds the unit's turn on the skin"
-  echo "(\`docs/calibration.md\`), and the joint model's angle is the bone's. Their bounds are"
+  echo "from 14–29 s, then \`calibrate skin\` fits the holds (0° at 1–5 s, 90° at 9–13 s; the"
+  echo "shoulder's at φ 0°, which gives its φ's offset, its unit turning about x) with the joint"
+  echo "model (the free solve's column with its own, from the same holds), and the evaluation"
+  echo "starts at 29 s. A hinge's joint calibration finds the unit's turn on the skin"
+  echo "(\`docs/calibration.md\`), and its joint model's angle is the bone's. The hinges' bounds are"
   echo "those of the measured angle, the units' turn, which is the bone's and the skin's"
-  echo "(1.1 × the bone's here): taken to the bone's angle they are 10 % lower, and so the"
-  echo "ratios read 10 % low."
+  echo "(1.1 × the bone's here): taken to the bone's angle they are 10 % lower, and so their"
+  echo "ratios read 10 % low. The skin rows' bounds are those of the evaluated frames (\`crlb --skip\`):"
+  echo "at the zero hold a 2-DoF joint's φ is not defined."
   echo
   echo "| scenario | free bound | free | joint bound | joint+field bound | joint model | causal (bound) | full (bound) | causal / free bound | full / free bound | within 2σ: joint, causal, full |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
@@ -150,17 +154,18 @@ for c in "${beyond[@]}"; do
     *:*) window=(--from "${win%%:*}" --to "${win##*:}"); skip=${win##*:} ;;
     *) window=(--to "$win") ;;
   esac
-  free_cal="$d/cal.yaml"
+  free_cal="$d/cal.yaml"; landmark=9:13:90
+  case "${skin:-}" in skin:*) landmark=9:13:90:${skin#skin:}; skin=skin ;; esac
   if [ "${skin:-}" = skin ]; then  # the free solve's own skin correction, for its column
     free_cal="$d/cal_free.yaml"
     "$magdot" calibrate skin --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
-      --zero 1:5 --landmark 9:13:90 --out "$free_cal" >&2
+      --zero 1:5 --landmark "$landmark" --out "$free_cal" >&2
   fi
   "$magdot" calibrate joint --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
     "${window[@]}" "${fit[@]}" --out "$d/cal.yaml" >&2
   if [ "${skin:-}" = skin ]; then
     "$magdot" calibrate skin --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
-      --zero 1:5 --landmark 9:13:90 --out "$d/cal.yaml" >&2
+      --zero 1:5 --landmark "$landmark" --out "$d/cal.yaml" >&2
   fi
   declare -A q=()
   for run in free:none joint:none joint:causal joint:full; do
@@ -171,9 +176,15 @@ for c in "${beyond[@]}"; do
     "$magdot" eval --truth "$d/truth.csv" --angles "$d/$m-$f.csv" --skip "$skip" > "$d/$m-$f.eval"
     q[$f]=$(sed -n 's/.*motion noise \([0-9.e+-]*\).*/\1/p' "$d/$m-$f.out")
   done
-  for b in free joint joint+field; do "$magdot" crlb --rig "$r" --scenario "$s" --model "$b" > "$d/crlb-$b.txt"; done
+  # The skin rows' bounds over the evaluated frames: at their zero hold a
+  # 2-DoF joint's φ is not defined.
+  bskip=(); [ "${skin:-}" = skin ] && bskip=(--skip "$skip")
+  for b in free joint joint+field; do
+    "$magdot" crlb --rig "$r" --scenario "$s" --model "$b" "${bskip[@]}" > "$d/crlb-$b.txt"
+  done
   for f in causal full; do
-    "$magdot" crlb --rig "$r" --scenario "$s" --model joint+field --smooth "$f" --motion-noise "${q[$f]}" > "$d/crlb-$f.txt"
+    "$magdot" crlb --rig "$r" --scenario "$s" --model joint+field --smooth "$f" --motion-noise "${q[$f]}" \
+      "${bskip[@]}" > "$d/crlb-$f.txt"
   done
   fb=$(bound_of "$d/crlb-free.txt"); causal=$(rmse "$d/joint-causal.eval"); full=$(rmse "$d/joint-full.eval")
   echo "| $name | $fb | $(rmse "$d/free-none.eval") | $(bound_of "$d/crlb-joint.txt") | $(bound_of "$d/crlb-joint+field.txt") |" \

@@ -11,6 +11,7 @@
 #include "common/atomic_file.h"
 #include "common/csv.h"
 #include "common/error.h"
+#include "common/joint_angles.h"
 
 namespace magdot::calibration {
 namespace {
@@ -99,6 +100,12 @@ void Calibration::check_against(const Rig& rig) const {
       fail(source, 0, "units." + id + ".magnet.position_mm",
            "the fitted magnet is " + format_double(shift_mm) + " mm from the rig's: not the rig's magnet");
   }
+  for (const auto& [id, c] : joints) {
+    const Joint* j = rig.find_joint(id);
+    if (j && j->dof == 1 && (c.mount_R || c.landmark_phi_deg))
+      fail(source, 0, "joints." + id + ".skin." + (c.mount_R ? "mount_R" : "landmark_phi_deg"),
+           "a hinge's skin correction has none (2-DoF joints only)");
+  }
   for (const auto& [id, m] : joint_models) {
     const Joint* j = rig.find_joint(id);
     if (!j) fail(source, 0, "joints." + id, "joint not in the rig " + rig.source);
@@ -137,6 +144,12 @@ Calibration load_calibration(const std::string& path) {
 
 namespace {
 Calibration parse_calibration_document(const YAML::Node& root, const std::string& path);
+}
+
+Angles SkinCorrection::correct(const Joint& joint, const Eigen::Matrix3d& R12, const Angles& measured) const {
+  if (joint.dof != 2 || !mount_R) return {theta_deg(measured.theta_deg), measured.phi_deg};
+  const Angles a = joint_angles(joint, R12 * mount_R->transpose());
+  return {(a.theta_deg - zero_deg) * scale, wrap_deg(a.phi_deg - phi_zero_deg)};
 }
 
 Calibration parse_calibration(const YAML::Node& root, const std::string& path) {
@@ -204,6 +217,18 @@ Calibration parse_calibration_document(const YAML::Node& root, const std::string
         c.zero_deg = y.number(y.child(sk, "zero_deg", k + ".zero_deg"), k + ".zero_deg");
         c.scale = y.number(y.child(sk, "scale", k + ".scale"), k + ".scale");
         c.landmark_deg = y.number_or(sk, "landmark_deg", k + ".landmark_deg", 0.0);
+        if (const YAML::Node r = sk["mount_R"]) {
+          if (!r.IsSequence() || r.size() != 9) y.fail(r, k + ".mount_R", "expected 9 numbers (row major)");
+          Eigen::Matrix3d M;
+          for (int j = 0; j < 9; ++j) M(j / 3, j % 3) = y.number(r[j], k + ".mount_R");
+          if (!((M.transpose() * M - Eigen::Matrix3d::Identity()).norm() < 1e-6) || !(M.determinant() > 0))
+            y.fail(r, k + ".mount_R", "not a rotation");
+          c.mount_R = M;
+        }
+        c.phi_zero_deg = y.number_or(sk, "phi_zero_deg", k + ".phi_zero_deg", 0.0);
+        if (!(std::abs(c.phi_zero_deg) <= 180.0)) y.fail(sk["phi_zero_deg"], k + ".phi_zero_deg", "beyond ±180°");
+        if (sk["landmark_phi_deg"])
+          c.landmark_phi_deg = y.number(sk["landmark_phi_deg"], k + ".landmark_phi_deg");
         if (!(c.scale > 0.5 && c.scale < 2.0)) y.fail(sk["scale"], k + ".scale", "implausible (outside 0.5..2)");
         cal.joints[id] = c;
       }
@@ -302,9 +327,17 @@ std::string calibration_yaml(const Calibration& cal) {
   if (!ids.empty()) out += "joints:\n";
   for (const auto& id : ids) {
     out += "  " + id + ":\n";  // ids of any length; put() formats numbers only
-    if (const auto c = cal.joints.find(id); c != cal.joints.end())
-      put(out, "    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f}\n", c->second.zero_deg, c->second.scale,
-          c->second.landmark_deg);
+    if (const auto c = cal.joints.find(id); c != cal.joints.end()) {
+      const SkinCorrection& k = c->second;
+      put(out, "    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f", k.zero_deg, k.scale, k.landmark_deg);
+      if (k.mount_R) {
+        out += ", mount_R: [";
+        for (int j = 0; j < 9; ++j) put(out, "%s%.12f", j ? ", " : "", (*k.mount_R)(j / 3, j % 3));
+        out += "]";
+      }
+      if (k.landmark_phi_deg) put(out, ", phi_zero_deg: %.6f, landmark_phi_deg: %.3f", k.phi_zero_deg, *k.landmark_phi_deg);
+      out += "}\n";
+    }
     const auto mi = cal.joint_models.find(id);
     if (mi == cal.joint_models.end()) continue;
     const JointKinematics& m = mi->second;
@@ -374,9 +407,15 @@ std::string describe(const Calibration& cal) {
     s += "\n";
   }
   for (const auto& [id, c] : cal.joints) {
-    std::snprintf(buf, sizeof buf, "  joint %s: skin (zero at %.3f°, scale %.5f, landmark %.1f°)\n", id.c_str(),
+    std::snprintf(buf, sizeof buf, "  joint %s: skin (zero at %.3f°, scale %.5f, landmark %.1f°", id.c_str(),
                   c.zero_deg, c.scale, c.landmark_deg);
     s += buf;
+    if (c.mount_R) s += "; the unit's mounting from the zero hold";
+    if (c.landmark_phi_deg) {
+      std::snprintf(buf, sizeof buf, "; φ %+.3f° off at the landmark's φ %.1f°", c.phi_zero_deg, *c.landmark_phi_deg);
+      s += buf;
+    }
+    s += ")\n";
   }
   for (const auto& [id, m] : cal.joint_models) {
     if (m.dof == 1)

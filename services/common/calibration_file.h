@@ -50,7 +50,18 @@ struct SkinCorrection {
   double zero_deg = 0.0;  // measured θ at the zero pose
   double scale = 1.0;     // true degrees per measured degree
   double landmark_deg = 0.0;
+  // A 2-DoF joint: at the zero pose θ is the size of the limb's tilt, and
+  // a unit that sits tilted on the skin tilts the limb's direction, which
+  // no shift of θ undoes. So the hold's R12 gives the unit's mounting,
+  // E = R_restᵀ R12 there (R_rest: SPEC §2's θ = 0), and every R12 is taken
+  // as R12 Eᵀ before its angles; θ is then scaled (zero_deg 0), and φ less
+  // phi_zero_deg, its offset at a landmark hold of known φ.
+  std::optional<Eigen::Matrix3d> mount_R;
+  double phi_zero_deg = 0.0;
+  std::optional<double> landmark_phi_deg;
   double theta_deg(double measured) const { return (measured - zero_deg) * scale; }
+  // The corrected angles of an estimate of `joint` (its R12 and angles).
+  Angles correct(const Joint& joint, const Eigen::Matrix3d& R12, const Angles& measured) const;
 };
 
 struct Calibration {

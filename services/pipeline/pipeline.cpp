@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.h"
+#include "common/joint_angles.h"
 #include "common/results_csv.h"
 #include "pipeline/batch_tracking.h"
 #include "tracking/evaluation.h"
@@ -73,7 +74,7 @@ void TrackingStage::solve(JointTrack& js, const Prepared& p, const Prepared* bef
   if (pair_sink_) pair_sink_(*js.joint, p.t_s, p.readings, best->readings, *e);
   const auto skin = skin_.find(js.joint->id);
   if (skin != skin_.end()) {
-    e->angles.theta_deg = skin->second.theta_deg(e->angles.theta_deg);
+    e->angles = skin->second.correct(*js.joint, e->s2_in_s1.R, e->angles);
     e->sigma.sigma_theta_deg *= std::abs(skin->second.scale);
   }
   if (e->quality) ++c.flagged;
@@ -306,29 +307,54 @@ PipelineCounts Pipeline::localize(FrameSource& reader, const std::string& poses_
 calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibration& cal,
                                      const std::string& recording, const std::string& joint, const SkinHolds& h,
                                      tracking::Method method) {
-  if (!rig.find_joint(joint)) fail(rig.source, 0, "--joint", "unknown joint '" + joint + "'");
+  const Joint* jt = rig.find_joint(joint);
+  if (!jt) fail(rig.source, 0, "--joint", "unknown joint '" + joint + "'");
   if (!(h.zero_t1 > h.zero_t0)) fail("", 0, "--zero", "the window must end after it starts");
   if (!(h.landmark_t1 > h.landmark_t0)) fail("", 0, "--landmark", "the window must end after it starts");
+  if (h.landmark_phi_deg && jt->dof == 1)
+    fail("", 0, "--landmark", "joint '" + joint + "' is a hinge: its landmark has no φ (T2:T3:DEG)");
   calibration::Calibration without = cal;
   without.joints.erase(joint);  // fit on the raw tracker output
   Pipeline p(rig, &without, method, {});
   tracking::ErrorStats zero, landmark;  // used here for their means
+  std::vector<Eigen::Matrix3d> zero_R, landmark_R;
   p.track(
       recording,
       [&](const Joint& j, double t, const tracking::JointEstimate& e) {
         if (j.id != joint) return;
-        if (t >= h.zero_t0 && t <= h.zero_t1) zero.add(e.angles.theta_deg);
-        if (t >= h.landmark_t0 && t <= h.landmark_t1) landmark.add(e.angles.theta_deg);
+        if (t >= h.zero_t0 && t <= h.zero_t1) zero.add(e.angles.theta_deg), zero_R.push_back(e.s2_in_s1.R);
+        if (t >= h.landmark_t0 && t <= h.landmark_t1)
+          landmark.add(e.angles.theta_deg), landmark_R.push_back(e.s2_in_s1.R);
       },
       {});
   if (zero.n < 5) fail(recording, 0, "--zero", "only " + std::to_string(zero.n) + " estimates of '" + joint + "' in the window");
   if (landmark.n < 5)
     fail(recording, 0, "--landmark", "only " + std::to_string(landmark.n) + " estimates of '" + joint + "' in the window");
-  const double span = landmark.mean() - zero.mean();
+  calibration::SkinCorrection c;
+  double held_deg = landmark.mean();
+  c.zero_deg = zero.mean();
+  if (jt->dof == 2) {
+    // The unit's mounting from the zero hold (calibration_file.h), and the
+    // landmark's angles with it taken off.
+    const Eigen::Matrix3d rest = default_geometry(rig).at(joint).relative_pose({0.0, 0.0}).R;
+    c.mount_R = rest.transpose() * mean_rotation(zero_R);
+    c.zero_deg = 0.0;
+    double theta = 0.0;
+    Eigen::Vector2d phi = Eigen::Vector2d::Zero();
+    for (const auto& R : landmark_R) {
+      const Angles a = joint_angles(*jt, R * c.mount_R->transpose());
+      theta += a.theta_deg;
+      phi += Eigen::Vector2d(std::cos(deg2rad(a.phi_deg)), std::sin(deg2rad(a.phi_deg)));
+    }
+    held_deg = theta / static_cast<double>(landmark_R.size());
+    if (h.landmark_phi_deg) {
+      c.landmark_phi_deg = *h.landmark_phi_deg;
+      c.phi_zero_deg = wrap_deg(rad2deg(std::atan2(phi.y(), phi.x())) - *h.landmark_phi_deg);
+    }
+  }
+  const double span = held_deg - c.zero_deg;
   if (std::abs(span) < 5.0 || std::abs(h.landmark_deg) < 5.0)
     fail(recording, 0, "--landmark", "the landmark hold is within 5° of the zero hold: no scale can be fitted");
-  calibration::SkinCorrection c;
-  c.zero_deg = zero.mean();
   c.scale = h.landmark_deg / span;
   c.landmark_deg = h.landmark_deg;
   if (!(c.scale > 0.5 && c.scale < 2.0))

@@ -159,10 +159,13 @@ std::string summary_line(const std::string& verb, const PipelineCounts& c);
 // Skin calibration (Sec. 3.5.2): tracks `joint` through a recording with a
 // hold at the zero pose over [zero_t0, zero_t1] and a hold at `landmark_deg`
 // over [landmark_t0, landmark_t1]; returns the bias and scale that map the
-// two held θ onto 0 and the landmark. Throws Error naming the option when a
-// window holds too few estimates or the holds are too close.
+// two held θ onto 0 and the landmark; for a 2-DoF joint the unit's mounting
+// from the zero hold instead of the bias, and with `landmark_phi_deg` φ's
+// offset at the landmark (calibration_file.h). Throws Error naming the
+// option when a window holds too few estimates or the holds are too close.
 struct SkinHolds {
   double zero_t0, zero_t1, landmark_t0, landmark_t1, landmark_deg;
+  std::optional<double> landmark_phi_deg = std::nullopt;
 };
 calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibration& cal,
                                      const std::string& recording, const std::string& joint, const SkinHolds& holds,

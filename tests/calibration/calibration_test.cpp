@@ -8,6 +8,7 @@
 
 #include "acquisition/sim/simulator.h"
 #include "common/error.h"
+#include "common/joint_angles.h"
 #include "support/test_support.h"
 
 namespace magdot::calibration {
@@ -160,6 +161,41 @@ TEST(CalibrationFile, KeepsAFittedMagnetsMomentAndCentre) {
   Calibration far = back;
   far.units["elbow_d"].magnet_position_mm = rig.find_unit("elbow_d")->magnet.position_mm + Eigen::Vector3d(0, 0, 4);
   EXPECT_THAT(test::error_of([&] { far.check_against(rig); }), HasSubstr("units.elbow_d.magnet.position_mm"));
+}
+
+// A 2-DoF joint's skin correction: the unit's mounting taken off R12 gives
+// the bone's angles back, then θ's scale and φ's offset; it comes back from
+// the file, and a hinge's is refused, naming the key.
+TEST(SkinCorrection, TakesABallJointsMountingOffBeforeItsAngles) {
+  const Rig rig = load_rig(test::source_path("config/rigs/shoulder.yaml"));
+  const Joint& joint = rig.joints.at(0);
+  const JointGeometry g = default_geometry(rig).at(joint.id);
+  SkinCorrection c;
+  c.mount_R = rot_vec(Eigen::Vector3d(0.04, -0.03, 0.5));
+  c.scale = 1.1;
+  c.phi_zero_deg = 4.0;
+  c.landmark_phi_deg = 0.0;
+  for (const Angles bone : {Angles{40.0, 70.0}, Angles{85.0, -150.0}, Angles{12.0, 5.0}}) {
+    const Eigen::Matrix3d measured = g.relative_pose(bone).R * *c.mount_R;
+    const Angles a = c.correct(joint, measured, joint_angles(joint, measured));
+    EXPECT_NEAR(a.theta_deg, 1.1 * bone.theta_deg, 1e-9);
+    EXPECT_NEAR(wrap_deg(a.phi_deg - (bone.phi_deg - 4.0)), 0.0, 1e-9);
+    // A shift of θ cannot undo the tilt.
+    EXPECT_GT(std::abs(joint_angles(joint, measured).theta_deg - bone.theta_deg), 0.5);
+  }
+  Calibration cal;
+  cal.joints[joint.id] = c;
+  const std::string path = test::scratch_dir("cal_ball_skin") + "/cal.yaml";
+  save_calibration(cal, path);
+  const Calibration back = load_calibration(path);
+  back.check_against(rig);
+  const SkinCorrection& b = back.joints.at(joint.id);
+  ASSERT_TRUE(b.mount_R && b.landmark_phi_deg);
+  EXPECT_LT((*b.mount_R - *c.mount_R).norm(), 1e-9);
+  EXPECT_NEAR(b.phi_zero_deg, 4.0, 1e-6);
+  Calibration hinge;
+  hinge.joints["elbow"] = c;
+  EXPECT_THAT(test::error_of([&] { hinge.check_against(elbow()); }), HasSubstr("joints.elbow.skin.mount_R"));
 }
 
 // A hinge's model with its skin turn comes back from the file; a file from

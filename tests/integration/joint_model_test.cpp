@@ -184,6 +184,55 @@ TEST(JointModel, TheKneesSkinTurnKeepsItsFiltersBeyondTheFreeBound) {
                        "knee");
 }
 
+// The shoulder with real magnets and skin deformation
+// (shoulder_random_real_skin: its unit sits 3° off and turns on the skin by
+// 10 % of θ about x). The skin from the holds takes the unit's mounting off
+// every R12 and φ's offset at the landmark (9-13 s, θ 90°, φ 0°): the
+// smoother's θ beyond the free bound (0.6 ×) and its φ within it; the
+// landmark without its φ leaves φ more than 1.5 × as far off.
+TEST(JointModel, ABallJointsSkinCorrectionTakesItsMountingAndPhiOffset) {
+  const auto s = test::simulate_and_calibrate(
+      "joint_model_shoulder_skin", "config/rigs/shoulder.yaml",
+      test::read_file(test::source_path("config/scenarios/shoulder_random_real_skin.yaml")));
+  const auto joint = test::run_magdot({"calibrate", "joint", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
+                                       "--joint", "shoulder", "--from", "14", "--to", "29", "--fit-magnets", "--out",
+                                       s.cal});
+  ASSERT_EQ(joint.exit_code, 0) << joint.err;
+  // θ and φ RMSE of the full smoother after the skin with `landmark`.
+  auto run = [&](const std::string& landmark) {
+    const std::string cal = s.dir + "/skin" + std::to_string(landmark.size()) + ".yaml";
+    const auto skin = test::run_magdot({"calibrate", "skin", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
+                                        "--joint", "shoulder", "--zero", "1:5", "--landmark", landmark, "--out", cal});
+    EXPECT_EQ(skin.exit_code, 0) << skin.err;
+    std::printf("%s", skin.out.c_str());
+    EXPECT_NE(skin.out.find("the unit's mounting from the zero hold"), std::string::npos) << skin.out;
+    const std::string out = cal + ".csv";
+    const auto r = test::run_magdot({"replay", "--rig", s.rig, "--cal", cal, "--input", s.session, "--model", "joint",
+                                     "--smooth", "full", "--out", out});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const auto e = test::run_magdot({"eval", "--truth", s.truth, "--angles", out, "--skip", "29"});
+    EXPECT_EQ(e.exit_code, 0) << e.err;
+    std::printf("%s", e.out.c_str());
+    std::istringstream rows(e.out);
+    std::string line, joint_id, angle, n;
+    std::getline(rows, line);
+    std::pair<double, double> rmse;
+    for (double* v : {&rmse.first, &rmse.second}) {
+      rows >> joint_id >> angle >> n >> *v;
+      std::getline(rows, line);
+    }
+    return rmse;
+  };
+  const auto with_phi = run("9:13:90:0"), without_phi = run("9:13:90");
+  const auto b = test::run_magdot({"crlb", "--rig", s.rig, "--scenario", s.scenario, "--skip", "29"});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const double theta_bound = figure(b.out, 3), phi_bound = figure(b.out, 5);
+  std::printf("free bound %.3f/%.3f\n", theta_bound, phi_bound);
+  EXPECT_LT(with_phi.first, 0.6 * theta_bound);
+  EXPECT_LT(with_phi.second, phi_bound);
+  EXPECT_GT(without_phi.second, 1.5 * with_phi.second);
+}
+
 TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {
   // The elbow held still for 6 s, then swept once: its first 5 s do not turn it.
   const auto s = test::simulate_and_calibrate("joint_model_refused", "config/rigs/elbow.yaml",

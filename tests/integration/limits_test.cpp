@@ -264,7 +264,11 @@ std::vector<Case> cases() {
   add("calibrate skin", "a window ending before it starts", skin("elbow", "3:1", "2:3:90"),
       "^magdot: --zero: the window must end after it starts$");
   add("calibrate skin", "a landmark angle NaN", skin("elbow", "0:1", "2:3:nan"),
-      "^magdot: --landmark: '2:3:nan' is not of the form T2:T3:DEG$");
+      "^magdot: --landmark: '2:3:nan' is not of the form T2:T3:DEG\\[:PHI\\]$");
+  add("calibrate skin", "a landmark of five numbers", skin("elbow", "0:1", "2:3:90:0:1"),
+      "^magdot: --landmark: '2:3:90:0:1' is not of the form T2:T3:DEG\\[:PHI\\]$");
+  add("calibrate skin", "a hinge's landmark with a φ", skin("elbow", "0:1", "2:3:90:0"),
+      "^magdot: --landmark: joint 'elbow' is a hinge: its landmark has no φ \\(T2:T3:DEG\\)$");
   add("calibrate skin", "a window past the recording", skin("elbow", "1000:1001", "1002:1003:90"),
       "^magdot: DIR/s\\.csv: --zero: only 0 estimates of 'elbow' in the window$");
   // echo: refused before any participant is made

@@ -20,7 +20,9 @@ namespace magdot::cli {
 namespace {
 
 // "a:b[:c]" → numbers, or Error naming the option.
-std::vector<double> parse_numbers(const std::string& text, const std::string& option, size_t count) {
+std::vector<double> parse_numbers(const std::string& text, const std::string& option, size_t count,
+                                  size_t most = 0) {
+  const std::string form = count == 2 ? "T0:T1" : most > count ? "T2:T3:DEG[:PHI]" : "T2:T3:DEG";
   std::vector<double> v;
   size_t start = 0;
   for (;;) {
@@ -29,12 +31,13 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& op
     char* end = nullptr;
     const double x = std::strtod(part.c_str(), &end);
     if (part.empty() || *end != '\0' || !std::isfinite(x))
-      fail("", 0, option, "'" + text + "' is not of the form " + (count == 2 ? "T0:T1" : "T2:T3:DEG"));
+      fail("", 0, option, "'" + text + "' is not of the form " + form);
     v.push_back(x);
     if (colon == std::string::npos) break;
     start = colon + 1;
   }
-  if (v.size() != count) fail("", 0, option, "'" + text + "' is not of the form " + (count == 2 ? "T0:T1" : "T2:T3:DEG"));
+  if (v.size() < count || v.size() > std::max(count, most))
+    fail("", 0, option, "'" + text + "' is not of the form " + form);
   return v;
 }
 
@@ -102,19 +105,27 @@ void add_calibrate_verb(CLI::App& app) {
   skin->add_option("--input", so->input, "Recording with the two holds")->required();
   skin->add_option("--joint", so->joint, "Joint id")->required();
   skin->add_option("--zero", so->zero, "T0:T1, seconds of the hold at the zero pose")->required();
-  skin->add_option("--landmark", so->landmark, "T2:T3:DEG, seconds of the hold at a known angle, and that angle")->required();
+  skin->add_option("--landmark", so->landmark,
+                   "T2:T3:DEG[:PHI], seconds of the hold at a known angle, and that angle (θ; for a 2-DoF joint "
+                   "also its φ, to fit φ's offset)")
+      ->required();
   skin->add_option("--out", so->out, "Calibration file to write")->required();
   skin->callback([so] {
     const std::vector<double> z = parse_numbers(so->zero, "--zero", 2);
-    const std::vector<double> l = parse_numbers(so->landmark, "--landmark", 3);
+    const std::vector<double> l = parse_numbers(so->landmark, "--landmark", 3, 4);
     const Rig rig = load_rig(so->rig);
     calibration::Calibration c = calibration::load_calibration(so->cal);
     c.check_against(rig);
-    const auto fit = pipeline::fit_skin(rig, c, so->input, so->joint, {z[0], z[1], l[0], l[1], l[2]});
+    pipeline::SkinHolds holds{z[0], z[1], l[0], l[1], l[2]};
+    if (l.size() == 4) holds.landmark_phi_deg = l[3];
+    const auto fit = pipeline::fit_skin(rig, c, so->input, so->joint, holds);
     c.joints[so->joint] = fit;
     c.source = so->out;
     calibration::save_calibration(c, so->out);
-    std::printf("%s: skin of %s: zero at %.3f°, scale %.5f\n", so->out.c_str(), so->joint.c_str(), fit.zero_deg, fit.scale);
+    std::printf("%s: skin of %s: zero at %.3f°, scale %.5f%s", so->out.c_str(), so->joint.c_str(), fit.zero_deg,
+                fit.scale, fit.mount_R ? ", the unit's mounting from the zero hold" : "");
+    if (fit.landmark_phi_deg) std::printf(", φ %+.3f° off at the landmark", fit.phi_zero_deg);
+    std::printf("\n");
   });
 
   struct JointOpts {

@@ -1,4 +1,4 @@
-// magdot crlb --rig RIG --scenario S [--model M] [--smooth F] [--out FILE]:
+// magdot crlb --rig RIG --scenario S [--model M] [--smooth F] [--skip S] [--out FILE]:
 // the Cramér-Rao bound of every joint's angles along a scenario, for what
 // the estimator knows of the joint (tracking/crlb.h); with a motion filter,
 // the Bayesian bound of its motion prior (tracking/motion_filter.h).
@@ -48,6 +48,7 @@ class BoundSink : public sim::SimulationSink {
 void add_crlb_verb(CLI::App& app) {
   struct Opts {
     std::string rig, scenario, out, model = "free";
+    double skip_s = 0.0;
     tracking::SmoothingOptions smoothing;
   };
   auto o = std::make_shared<Opts>();
@@ -60,6 +61,10 @@ void add_crlb_verb(CLI::App& app) {
                   "joint: the joint's kinematics known; joint+field: also one uniform field for both units")
       ->check(CLI::IsMember({"free", "joint", "joint+field"}));
   cli::add_smoothing_options(cmd, o->smoothing, true, false);
+  cmd->add_option("--skip", o->skip_s,
+                  "Leave the frames before this time out of the summary, as eval --skip does (s; the filters still "
+                  "run from the start, and --out keeps every frame)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([o] {
     const Rig rig = load_rig(o->rig);
     sim::Scenario sc = sim::load_scenario(o->scenario, rig);
@@ -72,7 +77,7 @@ void add_crlb_verb(CLI::App& app) {
       out = std::make_unique<CsvWriter>(o->out, std::vector<std::string>{"t_s", "joint", "sigma_theta_deg", "sigma_phi_deg"});
     std::map<std::string, Summary> sums;
     auto record = [&](const Joint& j, double t_s, double sigma_theta, double sigma_phi) {
-      sums[j.id].add(sigma_theta, sigma_phi);
+      if (t_s >= o->skip_s) sums[j.id].add(sigma_theta, sigma_phi);
       if (!out) return;
       out->num(t_s, 6).str(j.id).num(sigma_theta, 6);
       if (j.dof == 2) out->num(sigma_phi, 6); else out->blank();
