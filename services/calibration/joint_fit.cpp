@@ -89,26 +89,26 @@ std::vector<PoseSample> on_the_arc(const std::vector<PoseSample>& poses, const s
   return out;
 }
 
-// The skin turn that fits the hinge's poses best (least χ² of the centres'
-// solve: golden section over ±kMaxSkinTurn), and its σ from the χ²'s
-// curvature there, scaled as the centres' covariance is.
+// The skin turn that fits the hinge's poses best (the centres' solve of the
+// highest likelihood: golden section over ±kMaxSkinTurn), and its σ from
+// the likelihood's curvature there, scaled as the centres' covariance is.
 constexpr double kSkinTurnTolerance = 1e-5;
 std::pair<double, double> fit_skin_turn(const std::vector<PoseSample>& poses, const std::vector<double>& alpha,
                                         const Eigen::Vector3d& axis, const Eigen::Vector3d& nominal_c1) {
-  auto chi2 = [&](double s) { return solve_centres(on_the_arc(poses, alpha, axis, s), &axis, nominal_c1).nll; };
+  auto nll = [&](double s) { return solve_centres(on_the_arc(poses, alpha, axis, s), &axis, nominal_c1).nll; };
   const double g = (std::sqrt(5.0) - 1.0) / 2.0;
   double lo = -kMaxSkinTurn, hi = kMaxSkinTurn;
-  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = chi2(x1), f2 = chi2(x2);
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = nll(x1), f2 = nll(x2);
   while (hi - lo > kSkinTurnTolerance) {
     if (f1 < f2) {
-      hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = chi2(x1);
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = nll(x1);
     } else {
-      lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = chi2(x2);
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = nll(x2);
     }
   }
   const double s = (lo + hi) / 2.0, h = 1e-3;
   const CentreSolve at = solve_centres(on_the_arc(poses, alpha, axis, s), &axis, nominal_c1);
-  const double curvature = (chi2(s + h) + chi2(s - h) - 2.0 * at.nll) / (h * h);  // d²(−2 log L)/ds² = 2 / σ²
+  const double curvature = (nll(s + h) + nll(s - h) - 2.0 * at.nll) / (h * h);  // d²(−2 log L)/ds² = 2 / σ²
   const double sigma = curvature > 0 ? std::sqrt(2.0 / curvature * std::max(1.0, at.chi2 / at.dof))
                                      : std::numeric_limits<double>::infinity();
   return {s, sigma};

@@ -59,6 +59,13 @@ void put(std::string& out, const char* format, A... args) {
   out += buf;
 }
 
+// A rotation as 9 numbers, row major, in brackets.
+void put_rotation(std::string& out, const Eigen::Matrix3d& M) {
+  out += "[";
+  for (int j = 0; j < 9; ++j) put(out, "%s%.12f", j ? ", " : "", M(j / 3, j % 3));
+  out += "]";
+}
+
 // Writes `name:` and its vectors at the indentation of a unit's sub-keys.
 void write_vectors(std::string& out, const char* name, const std::vector<Eigen::Vector3d>& v) {
   put(out, "      %s:\n", name);
@@ -165,6 +172,17 @@ namespace {
 // Centres farther than this from a unit's origin are no joint of a body (mm).
 constexpr double kMaxCentre_mm = 500.0;
 
+// A rotation written as 9 numbers, row major; refused, naming `key`, when it
+// is not one.
+Eigen::Matrix3d read_rotation(const YamlContext& y, const YAML::Node& r, const std::string& key) {
+  if (!r.IsSequence() || r.size() != 9) y.fail(r, key, "expected 9 numbers (row major)");
+  Eigen::Matrix3d M;
+  for (int j = 0; j < 9; ++j) M(j / 3, j % 3) = y.number(r[j], key);
+  if (!((M.transpose() * M - Eigen::Matrix3d::Identity()).norm() < 1e-6) || !(M.determinant() > 0))
+    y.fail(r, key, "not a rotation");
+  return M;
+}
+
 JointKinematics read_joint_model(const YamlContext& y, const YAML::Node& m, const std::string& k) {
   JointKinematics jk;
   const long dof = y.integer(y.child(m, "dof", k + ".dof"), k + ".dof");
@@ -179,12 +197,7 @@ JointKinematics read_joint_model(const YamlContext& y, const YAML::Node& m, cons
     jk.axis_s1 = y.vec3(y.child(m, "axis_s1", k + ".axis_s1"), k + ".axis_s1");
     if (std::abs(jk.axis_s1.norm() - 1.0) > 1e-3) y.fail(m["axis_s1"], k + ".axis_s1", "not a unit vector");
     jk.axis_s1.normalize();
-    const YAML::Node r = y.child(m, "zero_R", k + ".zero_R");
-    if (!r.IsSequence() || r.size() != 9) y.fail(r, k + ".zero_R", "expected 9 numbers (row major)");
-    for (int j = 0; j < 9; ++j) jk.zero_R(j / 3, j % 3) = y.number(r[j], k + ".zero_R");
-    if (!((jk.zero_R.transpose() * jk.zero_R - Eigen::Matrix3d::Identity()).norm() < 1e-6) ||
-        !(jk.zero_R.determinant() > 0))
-      y.fail(r, k + ".zero_R", "not a rotation");
+    jk.zero_R = read_rotation(y, y.child(m, "zero_R", k + ".zero_R"), k + ".zero_R");
     jk.skin_turn = y.number_or(m, "skin_turn", k + ".skin_turn", 0.0);
     if (!(std::abs(jk.skin_turn) <= kMaxSkinTurn))
       y.fail(m["skin_turn"], k + ".skin_turn", "beyond ±" + format_double(kMaxSkinTurn) + " (turns per turn)");
@@ -217,14 +230,7 @@ Calibration parse_calibration_document(const YAML::Node& root, const std::string
         c.zero_deg = y.number(y.child(sk, "zero_deg", k + ".zero_deg"), k + ".zero_deg");
         c.scale = y.number(y.child(sk, "scale", k + ".scale"), k + ".scale");
         c.landmark_deg = y.number_or(sk, "landmark_deg", k + ".landmark_deg", 0.0);
-        if (const YAML::Node r = sk["mount_R"]) {
-          if (!r.IsSequence() || r.size() != 9) y.fail(r, k + ".mount_R", "expected 9 numbers (row major)");
-          Eigen::Matrix3d M;
-          for (int j = 0; j < 9; ++j) M(j / 3, j % 3) = y.number(r[j], k + ".mount_R");
-          if (!((M.transpose() * M - Eigen::Matrix3d::Identity()).norm() < 1e-6) || !(M.determinant() > 0))
-            y.fail(r, k + ".mount_R", "not a rotation");
-          c.mount_R = M;
-        }
+        if (const YAML::Node r = sk["mount_R"]) c.mount_R = read_rotation(y, r, k + ".mount_R");
         c.phi_zero_deg = y.number_or(sk, "phi_zero_deg", k + ".phi_zero_deg", 0.0);
         if (!(std::abs(c.phi_zero_deg) <= 180.0)) y.fail(sk["phi_zero_deg"], k + ".phi_zero_deg", "beyond ±180°");
         if (sk["landmark_phi_deg"])
@@ -331,9 +337,8 @@ std::string calibration_yaml(const Calibration& cal) {
       const SkinCorrection& k = c->second;
       put(out, "    skin: {zero_deg: %.6f, scale: %.8f, landmark_deg: %.3f", k.zero_deg, k.scale, k.landmark_deg);
       if (k.mount_R) {
-        out += ", mount_R: [";
-        for (int j = 0; j < 9; ++j) put(out, "%s%.12f", j ? ", " : "", (*k.mount_R)(j / 3, j % 3));
-        out += "]";
+        out += ", mount_R: ";
+        put_rotation(out, *k.mount_R);
       }
       if (k.landmark_phi_deg) put(out, ", phi_zero_deg: %.6f, landmark_phi_deg: %.3f", k.phi_zero_deg, *k.landmark_phi_deg);
       out += "}\n";
@@ -346,9 +351,9 @@ std::string calibration_yaml(const Calibration& cal) {
     put(out, "      centre_s2_mm: [%.6f, %.6f, %.6f]\n", m.centre_s2_mm.x(), m.centre_s2_mm.y(), m.centre_s2_mm.z());
     if (m.dof == 1) {
       put(out, "      axis_s1: [%.12f, %.12f, %.12f]\n", m.axis_s1.x(), m.axis_s1.y(), m.axis_s1.z());
-      out += "      zero_R: [";
-      for (int j = 0; j < 9; ++j) put(out, "%s%.12f", j ? ", " : "", m.zero_R(j / 3, j % 3));
-      out += "]\n";
+      out += "      zero_R: ";
+      put_rotation(out, m.zero_R);
+      out += "\n";
       put(out, "      skin_turn: %.8f\n      sigma_skin_turn: %.8f\n", m.skin_turn, m.sigma_skin_turn);
     }
     put(out, "      sigma_centre_mm: %.6f\n      sigma_axis_deg: %.6f\n      rms_mm: %.6f\n      frames: %ld\n",
