@@ -4,7 +4,9 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "common/csv.h"
 #include "support/test_support.h"
@@ -85,6 +87,32 @@ TEST(Cli, SimulateThenCrlb) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("elbow"), std::string::npos) << r.out;
   EXPECT_NE(test::read_file(dir + "/crlb.csv").find("t_s,joint,sigma_theta_deg,sigma_phi_deg"), std::string::npos);
+  // --skip: the summary over the frames from 2 s, as the per-frame file has them.
+  std::istringstream rows(test::read_file(dir + "/crlb.csv"));
+  std::string row;
+  std::getline(rows, row);
+  long from_2s = 0, all = 0;
+  double sum2 = 0;
+  while (std::getline(rows, row)) {
+    ++all;
+    std::istringstream fields(row);  // t_s,joint,sigma_theta_deg,(blank: a hinge)
+    std::string t_s, id, sigma_s;
+    std::getline(fields, t_s, ',');
+    std::getline(fields, id, ',');
+    std::getline(fields, sigma_s, ',');
+    const double t = std::stod(t_s), sigma = std::stod(sigma_s);
+    if (t >= 2.0) ++from_2s, sum2 += sigma * sigma;
+  }
+  r = run_magdot({"crlb", "--rig", rig, "--scenario", dir + "/s.yaml", "--skip", "2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream summary(r.out.substr(r.out.find('\n') + 1));
+  std::string joint;
+  long frames = 0;
+  double rms = 0;
+  summary >> joint >> frames >> rms;
+  EXPECT_GT(all, from_2s);
+  EXPECT_EQ(frames, from_2s) << r.out;
+  EXPECT_NEAR(rms, std::sqrt(sum2 / static_cast<double>(from_2s)), 1e-3) << r.out;
   // A scenario naming a joint the rig lacks is one line, naming the key.
   test::write_file(dir + "/bad.yaml", "motions: {knee: [{hold: {theta_deg: 1, duration_s: 1}}]}\n");
   r = run_magdot({"simulate", "--rig", rig, "--scenario", dir + "/bad.yaml", "--out", dir + "/o2"});
