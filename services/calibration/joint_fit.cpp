@@ -191,9 +191,7 @@ JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, 
     m.centre_s2_mm = c.c2;
     m.rms_mm = c.rms_mm;
     m.sigma_centre_mm = worst_sigma(c.covariance.topLeftCorner<3, 3>());
-    fit.axis_off_deg = rad2deg(std::acos(std::clamp(a.z(), -1.0, 1.0)));
-    const Eigen::Vector3d d = nominal_c1 - c.c1;
-    fit.centre_off_mm = (d - d.dot(a) * a).norm();
+    place_against_nominal(fit, nominal);
   } else {
     fit.range_deg = rad2deg(std::sqrt(std::max(0.0, eig.eigenvalues()(2))));
     fit.second_range_deg = rad2deg(std::sqrt(std::max(0.0, eig.eigenvalues()(1))));
@@ -209,14 +207,29 @@ JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, 
     m.centre_s2_mm = c.c2;
     m.rms_mm = c.rms_mm;
     m.sigma_centre_mm = worst_sigma(c.covariance.topLeftCorner<3, 3>());
-    fit.centre_off_mm = (nominal_c1 - c.c1).norm();
+    place_against_nominal(fit, nominal);
   }
   return fit;
+}
+
+void place_against_nominal(JointFit& fit, const JointGeometry& nominal) {
+  const JointKinematics& m = fit.model;
+  const Eigen::Vector3d d = nominal.centre() - m.centre_s1_mm;
+  if (m.dof == 1) {
+    fit.axis_off_deg = rad2deg(std::acos(std::clamp(m.axis_s1.z(), -1.0, 1.0)));
+    fit.centre_off_mm = (d - d.dot(m.axis_s1) * m.axis_s1).norm();
+  } else {
+    fit.centre_off_mm = d.norm();
+  }
 }
 
 std::string describe(const Joint& joint, const JointFit& fit) {
   const JointKinematics& m = fit.model;
   char buf[640];
+  char refined[128] = "";
+  if (fit.refined_chi2)
+    std::snprintf(refined, sizeof refined, "; refined on the readings, their chi2/dof summed %.1f -> %.1f",
+                  fit.refined_chi2->first, fit.refined_chi2->second);
   if (m.dof == 1) {
     char skin[160];
     if (fit.sigma_skin_turn == 0.0)
@@ -229,10 +242,10 @@ std::string describe(const Joint& joint, const JointFit& fit) {
     std::snprintf(buf, sizeof buf,
                   "%s: hinge axis [%.4f %.4f %.4f] ±%.3f° (%.2f° from z of S1), a point on it (%.2f, %.2f, %.2f) mm "
                   "±%.2f mm (%.2f mm from the nominal axis), %s; turned through %.1f° in %ld frames, poses %.3f mm "
-                  "RMS about the model",
+                  "RMS about the model%s",
                   joint.id.c_str(), m.axis_s1.x(), m.axis_s1.y(), m.axis_s1.z(), m.sigma_axis_deg, fit.axis_off_deg,
                   m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z(), m.sigma_centre_mm, fit.centre_off_mm,
-                  skin, fit.range_deg, m.frames, m.rms_mm);
+                  skin, fit.range_deg, m.frames, m.rms_mm, refined);
   } else {
     std::snprintf(buf, sizeof buf,
                   "%s: ball centre (%.2f, %.2f, %.2f) mm in S1 ±%.2f mm (%.2f mm from the nominal), (%.2f, %.2f, %.2f) "

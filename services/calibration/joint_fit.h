@@ -8,7 +8,9 @@
 // fixed in both frames are a line along it; the one nearest the rig's
 // nominal centre is kept. Each frame is weighted by its pose's covariance.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/kinematics.h"
@@ -45,7 +47,13 @@ struct JointFit {
   // A hinge's skin turn as fitted and its σ (0, 0 when not fitted); the
   // model keeps it where it is significant.
   double skin_turn = 0.0, sigma_skin_turn = 0.0;
+  // A hinge refined on the readings (pipeline/hinge_refinement.h): the
+  // window's Σ χ²/dof under the poses' fit and under the refined model.
+  std::optional<std::pair<double, double>> refined_chi2;
 };
+
+// axis_off_deg and centre_off_mm of `fit` from its model and the nominal.
+void place_against_nominal(JointFit& fit, const JointGeometry& nominal);
 
 // Throws Error naming `source` and the joint when fewer than
 // kMinJointFrames frames were solved in the window.

@@ -7,6 +7,7 @@
 #include "common/joint_angles.h"
 #include "common/results_csv.h"
 #include "pipeline/batch_tracking.h"
+#include "pipeline/hinge_refinement.h"
 #include "tracking/evaluation.h"
 
 namespace magdot::pipeline {
@@ -408,13 +409,24 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
   }
   Pipeline p(rig, &free, tracking::Method::kJoint, {});
   std::vector<calibration::PoseSample> poses;
-  p.track(
-      recording,
-      [&](const Joint& jj, double t, const tracking::JointEstimate& e) {
-        if (in_window(jj, t, e, kDoubtful)) poses.push_back({t, e.s2_in_s1, e.sigma.covariance.topLeftCorner<6, 6>()});
-      },
-      {});
+  std::vector<ReadingPair> readings;
+  p.on_pair([&](const Joint& jj, double t, const std::vector<tracking::WeightedReading>& a,
+                const std::vector<tracking::WeightedReading>& b, const tracking::JointEstimate& e) {
+    if (!in_window(jj, t, e, kDoubtful)) return;
+    poses.push_back({t, e.s2_in_s1, e.sigma.covariance.topLeftCorner<6, 6>()});
+    readings.emplace_back(a, b);
+  });
+  p.track(recording, [](const Joint&, double, const tracking::JointEstimate&) {}, {});
   out.kinematics = calibration::fit_joint_kinematics(*j, default_geometry(rig).at(joint), poses, recording);
+  if (j->dof == 1) {
+    const auto pr = free.background_reference(j->proximal), ds = free.background_reference(j->distal);
+    std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> reference;
+    if (pr && ds) reference = std::pair{*pr, *ds};
+    const HingeRefinement r = refine_hinge(free.with_magnets(rig), *j, out.kinematics.model, readings, reference);
+    out.kinematics.model = r.model;
+    out.kinematics.refined_chi2 = std::pair{r.chi2_before, r.chi2_after};
+    calibration::place_against_nominal(out.kinematics, default_geometry(rig).at(joint));
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -91,11 +92,36 @@ TEST(JointModel, TheCalibratedHingeAndTheSmootherGoBeyondTheFreeBound) {
   }
 }
 
+// The knee gait's first 15 s of walking (67°): the kinematics fitted to the
+// free solve's poses carry its biases (the axis 0.6° off, the centre
+// 0.55 mm), which bent the joint model's angle (mean +0.47°, 1.588° RMSE
+// against a joint+field bound of 1.280°); refined on the readings, the joint
+// model is within 1.15 × its bound and without the bend.
+TEST(JointModel, TheKneesKinematicsRefinedOnTheReadingsLeaveNoBend) {
+  const auto s = test::simulate_and_calibrate("joint_model_knee", "config/rigs/knee.yaml",
+                                              test::read_file(test::source_path("config/scenarios/knee_gait.yaml")));
+  const auto cal = test::run_magdot({"calibrate", "joint", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
+                                     "--joint", "knee", "--to", "15", "--out", s.cal});
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+  std::printf("%s", cal.out.c_str());
+  EXPECT_NE(cal.out.find("refined on the readings"), std::string::npos) << cal.out;
+  const double field_bound = bound(s, {"--model", "joint+field"});
+  const Replayed joint = replay(s, "joint", "none");
+  const auto e = test::run_magdot({"eval", "--truth", s.truth, "--angles", s.dir + "/joint-none.csv", "--skip", "15"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const double mean = figure(e.out, 5);
+  std::printf("joint+field bound %.3f, mean error %.3f°\n", field_bound, mean);
+  EXPECT_LT(joint.rmse, 1.15 * field_bound);
+  EXPECT_LT(std::abs(mean), 0.15);
+  EXPECT_GT(joint.within_2sigma, 0.93);
+}
+
 // Real magnets, off the rig's by their tolerances (knee_gait_real): with the
-// rig's magnets the joint model is worse than the free solve, and its filters
-// stay above the free per-frame bound; with the magnets fitted in the same
-// 15 s (`--fit-magnets`) both filters go beyond it as issue 15 asks (causal
-// under 0.85 ×, full under 0.6 ×).
+// rig's magnets the kinematics refined on the readings take up part of the
+// magnets' error, but the smoother stays worse and its σ too small; with the
+// magnets fitted in the same 15 s (`--fit-magnets`) both filters go beyond
+// the free bound as issue 15 asks (causal under 0.85 ×, full under 0.6 ×)
+// with an honest σ.
 TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
   const auto s = test::simulate_and_calibrate(
       "joint_model_knee_real", "config/rigs/knee.yaml",
@@ -118,8 +144,9 @@ TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
     for (const char* smooth : {"none", "causal", "full"}) runs[fit ? "fit" : "rig"][smooth] = replay(c, "joint", smooth);
   }
   std::printf("free bound %.3f\n", free_bound);
-  EXPECT_GT(runs["rig"]["none"].rmse, free_bound);
-  EXPECT_GT(runs["rig"]["full"].rmse, free_bound);
+  EXPECT_LT(runs["fit"]["full"].rmse, runs["rig"]["full"].rmse);
+  EXPECT_LT(runs["rig"]["full"].within_2sigma, 0.85);
+  EXPECT_GT(runs["fit"]["full"].within_2sigma, 0.90);
   EXPECT_LT(runs["fit"]["causal"].rmse, 0.85 * free_bound);
   EXPECT_LT(runs["fit"]["full"].rmse, 0.6 * free_bound);
   EXPECT_GT(runs["fit"]["none"].within_2sigma, 0.90);
