@@ -59,13 +59,22 @@ double bound(const test::CalibratedSession& s, const std::vector<std::string>& e
   return figure(r.out, 3);
 }
 
-TEST(JointModel, TheCalibratedHingeAndTheSmootherGoBeyondTheFreeBound) {
-  const auto s = test::simulate_and_calibrate("joint_model_elbow", "config/rigs/elbow.yaml",
-                                              test::read_file(test::source_path("config/scenarios/elbow_sweep.yaml")));
+// A shipped scenario simulated and calibrated like the main job, then its
+// joint calibrated from the first 15 s (`calibrate joint --to 15`).
+test::CalibratedSession with_joint_calibrated(const std::string& name, const std::string& rig,
+                                              const std::string& scenario, const std::string& joint) {
+  const auto s = test::simulate_and_calibrate(name, rig, test::read_file(test::source_path(scenario)));
   const auto cal = test::run_magdot({"calibrate", "joint", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
-                                     "--joint", "elbow", "--to", "15", "--out", s.cal});
-  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+                                     "--joint", joint, "--to", "15", "--out", s.cal});
+  EXPECT_EQ(cal.exit_code, 0) << cal.err;
   std::printf("%s", cal.out.c_str());
+  EXPECT_NE(cal.out.find("refined on the readings"), std::string::npos) << cal.out;
+  return s;
+}
+
+TEST(JointModel, TheCalibratedHingeAndTheSmootherGoBeyondTheFreeBound) {
+  const auto s = with_joint_calibrated("joint_model_elbow", "config/rigs/elbow.yaml",
+                                       "config/scenarios/elbow_sweep.yaml", "elbow");
   const double free_bound = bound(s, {"--model", "free"});
   const double field_bound = bound(s, {"--model", "joint+field"});
   const Replayed free = replay(s, "free", "none");
@@ -98,13 +107,8 @@ TEST(JointModel, TheCalibratedHingeAndTheSmootherGoBeyondTheFreeBound) {
 // against a joint+field bound of 1.280°); refined on the readings, the joint
 // model is within 1.15 × its bound and without the bend.
 TEST(JointModel, TheKneesKinematicsRefinedOnTheReadingsLeaveNoBend) {
-  const auto s = test::simulate_and_calibrate("joint_model_knee", "config/rigs/knee.yaml",
-                                              test::read_file(test::source_path("config/scenarios/knee_gait.yaml")));
-  const auto cal = test::run_magdot({"calibrate", "joint", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
-                                     "--joint", "knee", "--to", "15", "--out", s.cal});
-  ASSERT_EQ(cal.exit_code, 0) << cal.err;
-  std::printf("%s", cal.out.c_str());
-  EXPECT_NE(cal.out.find("refined on the readings"), std::string::npos) << cal.out;
+  const auto s = with_joint_calibrated("joint_model_knee", "config/rigs/knee.yaml", "config/scenarios/knee_gait.yaml",
+                                       "knee");
   const double field_bound = bound(s, {"--model", "joint+field"});
   const Replayed joint = replay(s, "joint", "none");
   const auto e = test::run_magdot({"eval", "--truth", s.truth, "--angles", s.dir + "/joint-none.csv", "--skip", "15"});
