@@ -48,9 +48,11 @@ TEST(Services, LiveAnglesMatchReplayAndNothingIsLost) {
   Process pose_echo("magdot", {"echo", "magdot/magnet_pose", "--domain", d, "--idle", "2", "--timeout", "120", "--out", poses});
   Process status_echo("magdot", {"echo", "magdot/status", "--domain", d, "--timeout", "120", "--out", status});
   Process echo("magdot", {"echo", "magdot/joint_angles", "--domain", d, "--idle", "2", "--timeout", "120", "--out", live});
-  ::sleep(1);  // the pose and status recorders are not waited for: let them match first
   // Replayed as fast as possible, frames may come further out of order.
   Process tracking("magdot-tracking", {"--rig", e.rig, "--domain", d, "--wait-subscribers", "1", "--reorder-window", "5"});
+  // Tracking waits for its angles' reader only: the pose recorder says when
+  // it hears tracking's pose writer, before any frame is sent.
+  ASSERT_TRUE(pose_echo.wait_for_output("matched a writer of magdot/magnet_pose", 60)) << pose_echo.output();
   Process calibration("magdot-calibration", {"--rig", e.rig, "--cal", e.cal, "--domain", d, "--wait-subscribers", "1"});
   Process acquisition("magdot-acquisition",
                       {"--rig", e.rig, "--input", e.session, "--speed", "0", "--domain", d, "--wait-subscribers", "1"});

@@ -49,7 +49,17 @@ long take(const EchoOpts& o, Write write, Done done) {
   dds::Reader<PubSub> reader(node, o.topic, echo_durability(o.topic));
   EchoStop stop(o);
   long n = 0;
+  bool told_matched = false;
   while (!stop.reached(n)) {
+    // Said once, on standard output unless the samples go there: a
+    // recorder started before its writers tells when it hears one, so that
+    // what starts them can wait for that rather than for a while.
+    if (!told_matched && reader.matched() > 0) {
+      std::FILE* to = o.out == "-" ? stderr : stdout;
+      std::fprintf(to, "magdot echo: matched a writer of %s\n", o.topic.c_str());
+      std::fflush(to);
+      told_matched = true;
+    }
     auto s = reader.pop(std::chrono::milliseconds(50));
     if (!s) continue;
     write(*s);
