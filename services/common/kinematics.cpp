@@ -16,7 +16,7 @@ Pose JointKinematics::hinge_pose(double angle_rad) const {
   const Eigen::Matrix3d arc = hinge_arc(angle_rad);
   const Pose on_arc{arc, centre_s1_mm - arc * centre_s2_mm};
   if (skin_turn == 0.0) return on_arc;
-  return {Eigen::AngleAxisd(skin_turn * angle_rad, axis_s1).toRotationMatrix() * arc, on_arc.t};
+  return {Eigen::AngleAxisd((1.0 + skin_turn) * angle_rad, axis_s1).toRotationMatrix() * zero_R, on_arc.t};
 }
 
 namespace {

@@ -38,14 +38,14 @@ struct JointGeometry {
   Eigen::Vector3d centre() const;
 };
 
+// The largest skin turn a hinge's model may have (JointKinematics).
+inline constexpr double kMaxSkinTurn = 0.3;
+
 // A joint's kinematics as calibrated from a free motion of it (`magdot
 // calibrate joint`): the point it turns about, the same in S1 and in S2, and
 // for a hinge its axis, the same in both. The pose of S2 in S1 then follows
 // from the joint's rotation alone: a hinge's one angle about the axis, a
 // ball joint's rotation about the centre.
-// The largest skin turn a hinge's model may have (JointKinematics).
-inline constexpr double kMaxSkinTurn = 0.3;
-
 struct JointKinematics {
   int dof = 1;
   Eigen::Vector3d centre_s1_mm = Eigen::Vector3d::Zero(), centre_s2_mm = Eigen::Vector3d::Zero();

@@ -417,7 +417,8 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
     readings.emplace_back(a, b);
   });
   p.track(recording, [](const Joint&, double, const tracking::JointEstimate&) {}, {});
-  out.kinematics = calibration::fit_joint_kinematics(*j, default_geometry(rig).at(joint), poses, recording);
+  const JointGeometry nominal = default_geometry(rig).at(joint);
+  out.kinematics = calibration::fit_joint_kinematics(*j, nominal, poses, recording);
   if (j->dof == 1) {
     const auto pr = free.background_reference(j->proximal), ds = free.background_reference(j->distal);
     std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> reference;
@@ -425,7 +426,7 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
     const HingeRefinement r = refine_hinge(free.with_magnets(rig), *j, out.kinematics.model, readings, reference);
     out.kinematics.model = r.model;
     out.kinematics.refined_chi2 = std::pair{r.chi2_before, r.chi2_after};
-    calibration::place_against_nominal(out.kinematics, default_geometry(rig).at(joint));
+    calibration::place_against_nominal(out.kinematics, nominal);
   }
   return out;
 }
