@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/geometry.h"
+#include "common/nelder_mead.h"
 
 namespace magdot::calibration {
 namespace {
@@ -114,6 +115,62 @@ std::pair<double, double> fit_skin_turn(const std::vector<PoseSample>& poses, co
   return {s, sigma};
 }
 
+// A ball joint's poses with each rotation taken back to its bone's under
+// the skin turn of `k` (JointKinematics::ball_bone).
+std::vector<PoseSample> on_the_bone(const std::vector<PoseSample>& poses, const JointKinematics& k) {
+  std::vector<PoseSample> out = poses;
+  for (auto& p : out) p.s2_in_s1.R = k.ball_bone(p.s2_in_s1.R);
+  return out;
+}
+
+// `k` with the skin turn whose vector (turn per radian of θ times its
+// axis, in S2) is `turn`.
+JointKinematics with_ball_skin_turn(JointKinematics k, const Eigen::Vector3d& turn) {
+  k.skin_turn = turn.norm();
+  if (k.skin_turn > 0.0) k.skin_axis_s2 = turn / k.skin_turn;
+  return k;
+}
+
+// A ball joint's skin turn, about an axis across its limb (a turn about the
+// limb's own axis is its twist, which the model solves in every frame): the
+// centres' solve of the highest likelihood over its two components
+// (Nelder–Mead from none), and their covariance from the likelihood's
+// curvature there, scaled as the centres' covariance is.
+struct BallSkinTurn {
+  Eigen::Vector3d turn;    // per radian of θ, times its axis, in S2
+  Eigen::Matrix2d covariance;
+  Eigen::Matrix<double, 3, 2> across;  // the components' directions
+};
+constexpr double kBallSkinStep = 0.02, kBallSkinTolerance = 1e-4, kBallSkinCurvatureStep = 2e-3;
+constexpr int kBallSkinEvaluations = 300;
+BallSkinTurn fit_ball_skin_turn(const std::vector<PoseSample>& poses, const JointKinematics& k,
+                                const Eigen::Vector3d& nominal_c1) {
+  BallSkinTurn out;
+  out.across.col(0) = k.limb_axis_s2.unitOrthogonal();
+  out.across.col(1) = k.limb_axis_s2.cross(out.across.col(0));
+  auto solve = [&](const Eigen::Vector2d& x) {
+    return solve_centres(on_the_bone(poses, with_ball_skin_turn(k, out.across * x)), nullptr, nominal_c1);
+  };
+  auto nll = [&](const Eigen::Vector2d& x) {
+    return x.norm() > kMaxSkinTurn ? std::numeric_limits<double>::infinity() : solve(x).nll;
+  };
+  const SimplexResult<2> r = nelder_mead<2>(nll, Eigen::Vector2d::Zero(), Eigen::Vector2d::Constant(kBallSkinStep),
+                                            kBallSkinTolerance, kBallSkinEvaluations);
+  const CentreSolve at = solve(r.x);
+  const double h = kBallSkinCurvatureStep;
+  Eigen::Matrix2d H;  // d²(−2 log L)/dx² = 2 C⁻¹
+  for (int i = 0; i < 2; ++i)
+    for (int j = i; j < 2; ++j) {
+      const Eigen::Vector2d ei = h * Eigen::Vector2d::Unit(i), ej = h * Eigen::Vector2d::Unit(j);
+      H(i, j) = H(j, i) =
+          (solve(r.x + ei + ej).nll - solve(r.x + ei - ej).nll - solve(r.x - ei + ej).nll + solve(r.x - ei - ej).nll) /
+          (4.0 * h * h);
+    }
+  out.turn = out.across * r.x;
+  out.covariance = 2.0 * H.inverse() * std::max(1.0, at.chi2 / at.dof);
+  return out;
+}
+
 double worst_sigma(const Eigen::Matrix3d& c) {
   return std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c).eigenvalues().maxCoeff()));
 }
@@ -202,7 +259,18 @@ JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, 
                     who.c_str(), fit.range_deg, fit.second_range_deg, kMinBallSpread_deg);
       fail(source, 0, "--joint", buf);
     }
-    const CentreSolve c = solve_centres(poses, nullptr, nominal_c1);
+    m.limb_axis_s2 = joint.limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ()).normalized();
+    const BallSkinTurn b = fit_ball_skin_turn(poses, m, nominal_c1);
+    fit.skin_turn = b.turn.norm();
+    if (fit.skin_turn > 0.0) {
+      const Eigen::Vector2d x = b.across.transpose() * b.turn, u = x / fit.skin_turn;
+      fit.sigma_skin_turn = std::sqrt(std::max(0.0, u.dot(b.covariance * u)));
+      if (fit.skin_turn >= kBallSkinTurnSignificance * fit.sigma_skin_turn) {
+        m = with_ball_skin_turn(m, b.turn);
+        m.sigma_skin_turn = fit.sigma_skin_turn;
+      }
+    }
+    const CentreSolve c = solve_centres(on_the_bone(poses, m), nullptr, nominal_c1);
     m.centre_s1_mm = c.c1;
     m.centre_s2_mm = c.c2;
     m.rms_mm = c.rms_mm;
@@ -247,13 +315,20 @@ std::string describe(const Joint& joint, const JointFit& fit) {
                   m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z(), m.sigma_centre_mm, fit.centre_off_mm,
                   skin, fit.range_deg, m.frames, m.rms_mm, refined);
   } else {
+    char skin[200];
+    if (m.skin_turn != 0.0)
+      std::snprintf(skin, sizeof skin, "skin turn %.4f ±%.4f per turn of θ about [%.3f %.3f %.3f] in S2", m.skin_turn,
+                    m.sigma_skin_turn, m.skin_axis_s2.x(), m.skin_axis_s2.y(), m.skin_axis_s2.z());
+    else
+      std::snprintf(skin, sizeof skin, "skin turn %.4f ±%.4f per turn of θ (within %.0fσ of none: not kept)",
+                    fit.skin_turn, fit.sigma_skin_turn, kBallSkinTurnSignificance);
     std::snprintf(buf, sizeof buf,
                   "%s: ball centre (%.2f, %.2f, %.2f) mm in S1 ±%.2f mm (%.2f mm from the nominal), (%.2f, %.2f, %.2f) "
-                  "mm in S2; turned %.1f°/%.1f° RMS about its two main axes in %ld frames, poses %.3f mm RMS about "
-                  "the model",
+                  "mm in S2, %s; turned %.1f°/%.1f° RMS about its two main axes in %ld frames, poses %.3f mm RMS "
+                  "about the model%s",
                   joint.id.c_str(), m.centre_s1_mm.x(), m.centre_s1_mm.y(), m.centre_s1_mm.z(), m.sigma_centre_mm,
-                  fit.centre_off_mm, m.centre_s2_mm.x(), m.centre_s2_mm.y(), m.centre_s2_mm.z(), fit.range_deg,
-                  fit.second_range_deg, m.frames, m.rms_mm);
+                  fit.centre_off_mm, m.centre_s2_mm.x(), m.centre_s2_mm.y(), m.centre_s2_mm.z(), skin, fit.range_deg,
+                  fit.second_range_deg, m.frames, m.rms_mm, refined);
   }
   return buf;
 }

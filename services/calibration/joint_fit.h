@@ -34,6 +34,10 @@ constexpr long kMinJointFrames = 50;
 // through this much, and kept where it is this many σ from 0.
 constexpr double kMinSkinTurnRange_deg = 100.0;
 constexpr double kSkinTurnSignificance = 5.0;
+// A ball joint's is kept where it is this many σ from 0: without skin
+// deformation the free solve's own biases reach 4σ (the shoulder's random
+// motions), with it the shoulder's turn of 0.1 is 14-17σ.
+constexpr double kBallSkinTurnSignificance = 8.0;
 
 struct JointFit {
   JointKinematics model;
@@ -44,8 +48,8 @@ struct JointFit {
   // The motion's range: a hinge's turn (deg); a ball joint's RMS turn about
   // its first and second axes (deg).
   double range_deg = 0.0, second_range_deg = 0.0;
-  // A hinge's skin turn as fitted and its σ (0, 0 when not fitted); the
-  // model keeps it where it is significant.
+  // The skin turn as fitted (a ball joint's: its size) and its σ (0, 0
+  // when not fitted); the model keeps it where it is significant.
   double skin_turn = 0.0, sigma_skin_turn = 0.0;
   // A hinge refined on the readings (pipeline/hinge_refinement.h): the
   // window's Σ χ²/dof under the poses' fit and under the refined model.

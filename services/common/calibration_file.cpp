@@ -119,6 +119,11 @@ void Calibration::check_against(const Rig& rig) const {
     if (j->dof != m.dof)
       fail(source, 0, "joints." + id + ".model.dof",
            std::to_string(m.dof) + " degree(s) of freedom, the rig's joint has " + std::to_string(j->dof));
+    // A ball joint's skin turn goes with its limb's elevation, about the
+    // rig's limb axis.
+    if (m.dof == 2 && m.skin_turn != 0.0 &&
+        (m.limb_axis_s2 - j->limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ()).normalized()).norm() > 1e-6)
+      fail(source, 0, "joints." + id + ".model.limb_axis_s2", "not the rig's limb axis for joint '" + id + "'");
   }
 }
 
@@ -202,6 +207,16 @@ JointKinematics read_joint_model(const YamlContext& y, const YAML::Node& m, cons
     if (!(std::abs(jk.skin_turn) <= kMaxSkinTurn))
       y.fail(m["skin_turn"], k + ".skin_turn", "beyond ±" + format_double(kMaxSkinTurn) + " (turns per turn)");
     jk.sigma_skin_turn = y.number_or(m, "sigma_skin_turn", k + ".sigma_skin_turn", 0.0);
+  } else if (m["skin_turn"]) {
+    jk.skin_turn = y.number(m["skin_turn"], k + ".skin_turn");
+    if (!(jk.skin_turn >= 0.0 && jk.skin_turn <= kMaxSkinTurn))
+      y.fail(m["skin_turn"], k + ".skin_turn", "outside 0 to " + format_double(kMaxSkinTurn) + " (turns per turn)");
+    jk.sigma_skin_turn = y.number_or(m, "sigma_skin_turn", k + ".sigma_skin_turn", 0.0);
+    for (auto [name, v] : {std::pair{"skin_axis_s2", &jk.skin_axis_s2}, std::pair{"limb_axis_s2", &jk.limb_axis_s2}}) {
+      *v = y.vec3(y.child(m, name, k + "." + name), k + "." + name);
+      if (std::abs(v->norm() - 1.0) > 1e-3) y.fail(m[name], k + "." + name, "not a unit vector");
+      v->normalize();
+    }
   }
   jk.sigma_centre_mm = y.number_or(m, "sigma_centre_mm", k + ".sigma_centre_mm", 0.0);
   jk.sigma_axis_deg = y.number_or(m, "sigma_axis_deg", k + ".sigma_axis_deg", 0.0);
@@ -355,6 +370,10 @@ std::string calibration_yaml(const Calibration& cal) {
       put_rotation(out, m.zero_R);
       out += "\n";
       put(out, "      skin_turn: %.8f\n      sigma_skin_turn: %.8f\n", m.skin_turn, m.sigma_skin_turn);
+    } else if (m.skin_turn != 0.0) {
+      put(out, "      skin_turn: %.8f\n      sigma_skin_turn: %.8f\n", m.skin_turn, m.sigma_skin_turn);
+      put(out, "      skin_axis_s2: [%.12f, %.12f, %.12f]\n", m.skin_axis_s2.x(), m.skin_axis_s2.y(), m.skin_axis_s2.z());
+      put(out, "      limb_axis_s2: [%.12f, %.12f, %.12f]\n", m.limb_axis_s2.x(), m.limb_axis_s2.y(), m.limb_axis_s2.z());
     }
     put(out, "      sigma_centre_mm: %.6f\n      sigma_axis_deg: %.6f\n      rms_mm: %.6f\n      frames: %ld\n",
         m.sigma_centre_mm, m.sigma_axis_deg, m.rms_mm, m.frames);

@@ -1,5 +1,9 @@
 #include "common/kinematics.h"
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
 #include "common/error.h"
 
 namespace magdot {
@@ -17,6 +21,31 @@ Pose JointKinematics::hinge_pose(double angle_rad) const {
   const Pose on_arc{arc, centre_s1_mm - arc * centre_s2_mm};
   if (skin_turn == 0.0) return on_arc;
   return {Eigen::AngleAxisd((1.0 + skin_turn) * angle_rad, axis_s1).toRotationMatrix() * zero_R, on_arc.t};
+}
+
+double JointKinematics::ball_elevation(const Eigen::Matrix3d& B) const {
+  return std::acos(std::clamp((B * limb_axis_s2).z(), -1.0, 1.0));
+}
+
+Pose JointKinematics::ball_pose(const Eigen::Matrix3d& B) const {
+  const Eigen::Vector3d t = centre_s1_mm - B * centre_s2_mm;
+  if (skin_turn == 0.0) return {B, t};
+  return {B * Eigen::AngleAxisd(skin_turn * ball_elevation(B), skin_axis_s2).toRotationMatrix(), t};
+}
+
+Eigen::Matrix3d JointKinematics::ball_bone(const Eigen::Matrix3d& R12) const {
+  // B = R12 exp(−s θ(B) [u]×) by fixed-point iteration: θ moves no more
+  // than B does, so each pass shrinks the error by |s| ≤ kMaxSkinTurn.
+  Eigen::Matrix3d B = R12;
+  if (skin_turn == 0.0) return B;
+  double theta = ball_elevation(B);
+  for (int i = 0; i < 40; ++i) {
+    B = R12 * Eigen::AngleAxisd(-skin_turn * theta, skin_axis_s2).toRotationMatrix();
+    const double next = ball_elevation(B);
+    if (std::abs(next - theta) < 1e-13) break;
+    theta = next;
+  }
+  return B;
 }
 
 namespace {

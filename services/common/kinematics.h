@@ -38,7 +38,7 @@ struct JointGeometry {
   Eigen::Vector3d centre() const;
 };
 
-// The largest skin turn a hinge's model may have (JointKinematics).
+// The largest skin turn a joint's model may have (JointKinematics).
 inline constexpr double kMaxSkinTurn = 0.3;
 
 // A joint's kinematics as calibrated from a free motion of it (`magdot
@@ -51,11 +51,14 @@ struct JointKinematics {
   Eigen::Vector3d centre_s1_mm = Eigen::Vector3d::Zero(), centre_s2_mm = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_s1 = Eigen::Vector3d::UnitZ();      // hinge: unit axis, in S1
   Eigen::Matrix3d zero_R = Eigen::Matrix3d::Identity();    // hinge: R12 at the model's angle 0
-  // Hinge: the distal unit's turn on the skin per radian of the joint's
-  // angle (Sec. 3.5.2): it turns by (1 + skin_turn) θ about the axis while
-  // it rides on the bone's arc, by θ, about the axis's points. 0 for a unit
-  // that turns with its bone, and for a ball joint.
+  // The distal unit's turn on the skin per radian of the joint's angle
+  // (Sec. 3.5.2), 0 for a unit that turns with its bone. Hinge: it turns by
+  // (1 + skin_turn) θ about the axis while it rides on the bone's arc, by
+  // θ, about the axis's points. Ball: it turns by skin_turn θ about
+  // skin_axis_s2, about its own origin, θ the bone's elevation (SPEC §2:
+  // the angle of the limb axis limb_axis_s2 from z of S1).
   double skin_turn = 0.0, sigma_skin_turn = 0.0;
+  Eigen::Vector3d skin_axis_s2 = Eigen::Vector3d::UnitX(), limb_axis_s2 = Eigen::Vector3d::UnitZ();
   // The fit's: 1σ of the centre (mm, its worst direction) and of the axis
   // (deg), RMS of the poses about the model (mm), frames used.
   double sigma_centre_mm = 0.0, sigma_axis_deg = 0.0, rms_mm = 0.0;
@@ -67,8 +70,14 @@ struct JointKinematics {
   // Hinge: the bone's part of it, exp(θ [a]×) zero_R: R12 as a unit that
   // turns with its bone would see it, whose SPEC §2 angle is the joint's.
   Eigen::Matrix3d hinge_arc(double angle_rad) const;
-  // Ball: the pose whose rotation is R, its translation from the centre.
-  Pose ball_pose(const Eigen::Matrix3d& R) const { return {R, centre_s1_mm - R * centre_s2_mm}; }
+  // Ball: the unit's pose for the bone's rotation B (the unit's at the
+  // rest pose, turned about the centre): R12 = B exp(skin_turn θ(B)
+  // [skin_axis_s2]×), t12 = c1 − B c2.
+  Pose ball_pose(const Eigen::Matrix3d& B) const;
+  // Ball: θ(B), rad.
+  double ball_elevation(const Eigen::Matrix3d& B) const;
+  // Ball: the bone's rotation B under the unit's R12 (ball_pose inverted).
+  Eigen::Matrix3d ball_bone(const Eigen::Matrix3d& R12) const;
 };
 
 // A body: segments in a tree, linked by joints (each with its own pair of

@@ -7,7 +7,7 @@
 #include "common/joint_angles.h"
 #include "common/results_csv.h"
 #include "pipeline/batch_tracking.h"
-#include "pipeline/hinge_refinement.h"
+#include "pipeline/joint_refinement.h"
 #include "tracking/evaluation.h"
 
 namespace magdot::pipeline {
@@ -75,7 +75,7 @@ void TrackingStage::solve(JointTrack& js, const Prepared& p, const Prepared* bef
   if (pair_sink_) pair_sink_(*js.joint, p.t_s, p.readings, best->readings, *e);
   const auto skin = skin_.find(js.joint->id);
   if (skin != skin_.end()) {
-    e->angles = skin->second.correct(*js.joint, e->s2_in_s1.R, e->angles);
+    e->angles = skin->second.correct(*js.joint, e->joint_R, e->angles);
     e->sigma.sigma_theta_deg *= std::abs(skin->second.scale);
   }
   if (e->quality) ++c.flagged;
@@ -323,9 +323,9 @@ calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibrat
       recording,
       [&](const Joint& j, double t, const tracking::JointEstimate& e) {
         if (j.id != joint) return;
-        if (t >= h.zero_t0 && t <= h.zero_t1) zero.add(e.angles.theta_deg), zero_R.push_back(e.s2_in_s1.R);
+        if (t >= h.zero_t0 && t <= h.zero_t1) zero.add(e.angles.theta_deg), zero_R.push_back(e.joint_R);
         if (t >= h.landmark_t0 && t <= h.landmark_t1)
-          landmark.add(e.angles.theta_deg), landmark_R.push_back(e.s2_in_s1.R);
+          landmark.add(e.angles.theta_deg), landmark_R.push_back(e.joint_R);
       },
       {});
   if (zero.n < 5) fail(recording, 0, "--zero", "only " + std::to_string(zero.n) + " estimates of '" + joint + "' in the window");
@@ -419,11 +419,15 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
   p.track(recording, [](const Joint&, double, const tracking::JointEstimate&) {}, {});
   const JointGeometry nominal = default_geometry(rig).at(joint);
   out.kinematics = calibration::fit_joint_kinematics(*j, nominal, poses, recording);
-  if (j->dof == 1) {
+  // A ball joint's centre alone fits its poses within 0.1-0.2 mm, and on the
+  // readings it moves to take up the magnets' errors instead (the shoulder's
+  // φ with the rig's magnets 1.02 -> 1.40°); its skin turn, which the poses
+  // show only through the centre's small motion in S2, is refined with it.
+  if (j->dof == 1 || out.kinematics.model.skin_turn != 0.0) {
     const auto pr = free.background_reference(j->proximal), ds = free.background_reference(j->distal);
     std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> reference;
     if (pr && ds) reference = std::pair{*pr, *ds};
-    const HingeRefinement r = refine_hinge(free.with_magnets(rig), *j, out.kinematics.model, readings, reference);
+    const JointRefinement r = refine_joint(free.with_magnets(rig), *j, out.kinematics.model, readings, reference);
     out.kinematics.model = r.model;
     out.kinematics.refined_chi2 = std::pair{r.chi2_before, r.chi2_after};
     calibration::place_against_nominal(out.kinematics, nominal);

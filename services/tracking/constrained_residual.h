@@ -12,6 +12,7 @@
 #include <ceres/cost_function.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "common/geometry.h"
@@ -44,19 +45,34 @@ inline Pose constrained_pose(const JointKinematics& k, const Eigen::Matrix3d& R0
     return p;
   }
   const Eigen::Vector3d w(q[0], q[1], q[2]);
-  const Pose p = k.ball_pose(R0 * rot_vec(w));
+  const Eigen::Matrix3d B = R0 * rot_vec(w);
+  const Pose p = k.ball_pose(B);
   if (d_rotation || d_translation) {
+    // B's right increment a = J_r δω; R12 = B S with S = exp(s θ [u]×)
+    // moves by Sᵀ a + s u δθ, and δθ = −(v × Bᵀz)·a / sin θ.
     const Eigen::Matrix3d jr = right_jacobian(w);
-    if (d_rotation) *d_rotation = jr;
-    if (d_translation) *d_translation = p.R * skew(k.centre_s2_mm) * jr;
+    if (d_rotation) {
+      *d_rotation = jr;
+      if (k.skin_turn != 0.0) {
+        const double theta = k.ball_elevation(B), sin_theta = std::sin(theta);
+        const Eigen::Matrix3d S = B.transpose() * p.R;
+        Eigen::Matrix3d by_a = S.transpose();
+        // At θ = 0 the skin's turn is a cone's tip: no derivative.
+        if (sin_theta > 1e-9)
+          by_a -= k.skin_turn * k.skin_axis_s2 *
+                  k.limb_axis_s2.cross(B.transpose() * Eigen::Vector3d::UnitZ()).transpose() / sin_theta;
+        *d_rotation = by_a * jr;
+      }
+    }
+    if (d_translation) *d_translation = B * skew(k.centre_s2_mm) * jr;
   }
   return p;
 }
 
 // The rotation whose SPEC §2 angles are the joint's at `q`: a hinge's
-// bone arc (its skin turn left out), a ball joint's R12.
+// bone arc (its skin turn left out), a ball joint's bone rotation.
 inline Eigen::Matrix3d joint_rotation(const JointKinematics& k, const Eigen::Matrix3d& R0, const double* q) {
-  return k.dof == 1 ? k.hinge_arc(q[0]) : constrained_pose(k, R0, q).R;
+  return k.dof == 1 ? k.hinge_arc(q[0]) : Eigen::Matrix3d(R0 * rot_vec(Eigen::Vector3d(q[0], q[1], q[2])));
 }
 
 inline int constrained_parameters(const JointKinematics& k) { return k.dof == 1 ? 1 : 3; }

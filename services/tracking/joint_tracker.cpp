@@ -99,7 +99,8 @@ std::optional<JointEstimate> JointTracker::update(const std::vector<WeightedRead
   const int dof = best->dof;
   if (dof > 0 && e.chi2_per_dof * dof > chi2_quantile(dof, kResidualConfidence)) e.quality |= kQualityResidual;
   previous_ = e.s2_in_s1;
-  e.angles = joint_angles(joint_, e.s2_in_s1.R);
+  e.joint_R = e.s2_in_s1.R;
+  e.angles = joint_angles(joint_, e.joint_R);
   e.sigma = angle_bound(joint_, e.s2_in_s1, best->information);
   if (reference_) test_uniform_field(e);
   return e;
@@ -110,6 +111,7 @@ std::optional<JointEstimate> JointTracker::paper_update(const std::vector<Weight
   const auto pose = initial_pose(p, d, e);
   if (!pose) return std::nullopt;
   e.s2_in_s1 = *pose;
+  e.joint_R = pose->R;
   const double chi = e.seen_by_proximal->chi2 + e.seen_by_distal->chi2;
   const int dof = e.seen_by_proximal->dof + e.seen_by_distal->dof;
   e.chi2_per_dof = dof > 0 ? chi / dof : 0.0;
@@ -227,9 +229,9 @@ std::optional<JointEstimate> JointTracker::constrained_update(const std::vector<
     e.quality |= kQualityResidual;
   previous_ = e.s2_in_s1;
   const int n = constrained_parameters(*kinematics_);
-  const Eigen::Matrix3d R0 =
-      n == 1 ? Eigen::Matrix3d(Eigen::Matrix3d::Identity()) : Eigen::Matrix3d(best->pose.R * rot_vec(best->q).transpose());
-  e.angles = joint_angles(joint_, n == 1 ? kinematics_->hinge_arc(best->q[0]) : best->pose.R);
+  const Eigen::Matrix3d& R0 = best->R0;
+  e.joint_R = joint_rotation(*kinematics_, R0, best->q.data());
+  e.angles = joint_angles(joint_, e.joint_R);
   // SPEC §2's angles' σ from the model parameters' covariance at the
   // estimate (the solve's own Jacobian), through their derivatives.
   Eigen::Matrix<double, 2, Eigen::Dynamic> G(2, n);
@@ -301,13 +303,13 @@ std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(co
   const int n = constrained_parameters(k);
   const bool shared = reference_.has_value();
   // The start: a hinge's angle about its axis from the model's zero, or a
-  // ball joint's rotation as it is.
+  // ball joint's bone rotation under the start's.
   double q[3] = {0, 0, 0};
-  Eigen::Matrix3d R0 = start.R;
-  if (n == 1) {
+  Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
+  if (n == 1)
     q[0] = rot_log(start.R * k.zero_R.transpose()).dot(k.axis_s1) / (1.0 + k.skin_turn);
-    R0.setIdentity();
-  }
+  else
+    R0 = k.ball_bone(start.R);
   Eigen::Vector3d f1 = g1_0, f2 = g2_0;
   if (shared) f1 = g1_0 + reference_->first;  // E: the field in S1
   double x1[3] = {f1.x(), f1.y(), f1.z()}, x2[3] = {f2.x(), f2.y(), f2.z()};
@@ -371,6 +373,7 @@ std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(co
   const Eigen::MatrixXd cov = ldlt.solve(Eigen::MatrixXd::Identity(params, params));
   out.q_covariance.topLeftCorner(n, n) = cov.topLeftCorner(n, n);
   out.q = Eigen::Vector3d(q[0], q[1], q[2]);
+  out.R0 = R0;
   out.pose = constrained_pose(k, R0, q);
   if (shared) {
     out.field = Eigen::Vector3d(x1[0], x1[1], x1[2]);

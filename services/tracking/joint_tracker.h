@@ -40,6 +40,9 @@ struct JointEstimate {
   AngleBound sigma;
   uint32_t quality = kQualityOk;
   Pose s2_in_s1;
+  // The rotation whose SPEC §2 angles `angles` are: R12 of s2_in_s1, or
+  // under a joint model with a skin turn the bone's (JointKinematics).
+  Eigen::Matrix3d joint_R = Eigen::Matrix3d::Identity();
   std::optional<MagnetEstimate> seen_by_proximal, seen_by_distal;
   double chi2_per_dof = 0.0;
   // With background references: the uniform field seen by the proximal unit
@@ -105,6 +108,7 @@ class JointTracker {
   struct ConstrainedSolve {
     Pose pose;
     Eigen::Vector3d q = Eigen::Vector3d::Zero();  // the model's parameters (1 or 3)
+    Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();  // a ball joint's: its bone's rotation is R0 exp([q]×)
     Eigen::Matrix3d q_covariance = Eigen::Matrix3d::Zero();
     Eigen::Vector3d field = Eigen::Vector3d::Zero();  // E in S1 (shared), else unused
     Eigen::Vector3d g1, g2;

@@ -226,6 +226,41 @@ TEST(CalibrationFile, KeepsAHingesSkinTurn) {
               HasSubstr("joints.elbow.model.skin_turn"));
 }
 
+// A ball joint's skin turn comes back with its axis and the limb axis its
+// θ is taken from; a limb axis not the rig's is refused, naming the key, as
+// is a turn without its axis.
+TEST(CalibrationFile, KeepsABallJointsSkinTurn) {
+  const Rig shoulder = load_rig(test::source_path("config/rigs/shoulder.yaml"));
+  Calibration cal;
+  JointKinematics& k = cal.joint_models["shoulder"];
+  k.dof = 2;
+  k.centre_s1_mm = Eigen::Vector3d(0.1, 18.2, -25.0);
+  k.centre_s2_mm = Eigen::Vector3d(-0.2, 17.7, -24.8);
+  k.skin_turn = 0.0931;
+  k.sigma_skin_turn = 0.006;
+  k.skin_axis_s2 = Eigen::Vector3d(0.99, -0.1, 0.0).normalized();
+  const std::string path = test::scratch_dir("cal_ball_skin_turn") + "/cal.yaml";
+  save_calibration(cal, path);
+  const Calibration back = load_calibration(path);
+  back.check_against(shoulder);
+  const JointKinematics& b = back.joint_models.at("shoulder");
+  EXPECT_NEAR(b.skin_turn, 0.0931, 1e-8);
+  EXPECT_LT((b.skin_axis_s2 - k.skin_axis_s2).norm(), 1e-9);
+  const Eigen::Matrix3d B = rot_z(40.0) * rot_y(50.0) * rot_z(180.0);
+  EXPECT_LT(rot_log(b.ball_pose(B).R.transpose() * k.ball_pose(B).R).norm(), 1e-9);
+  std::string text = test::read_file(path);
+  const size_t at = text.find("      limb_axis_s2:");
+  ASSERT_NE(at, std::string::npos) << text;
+  std::string turned = text;
+  turned.replace(at, text.find('\n', at) - at, "      limb_axis_s2: [1, 0, 0]");
+  EXPECT_THAT(test::error_of([&] { parse_calibration(turned, "turned.yaml").check_against(shoulder); }),
+              HasSubstr("joints.shoulder.model.limb_axis_s2"));
+  const size_t axis = text.find("      skin_axis_s2:");
+  const std::string no_axis = text.substr(0, axis) + text.substr(text.find('\n', axis) + 1);
+  EXPECT_THAT(test::error_of([&] { parse_calibration(no_axis, "no_axis.yaml"); }),
+              HasSubstr("joints.shoulder.model.skin_axis_s2"));
+}
+
 }  // namespace
 }  // namespace magdot::calibration
 

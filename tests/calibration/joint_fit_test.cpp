@@ -1,5 +1,5 @@
 // Joint calibration from poses: a hinge's axis, a point on it and its skin
-// turn, a ball joint's centre, recovered from noisy poses of a known joint within their
+// turn, a ball joint's centre and its skin turn, recovered from noisy poses of a known joint within their
 // stated uncertainty; motions that do not excite the model are refused by
 // name.
 #include "calibration/joint_fit.h"
@@ -128,6 +128,35 @@ TEST(JointFit, FindsABallJointsCentreWithinItsSigma) {
   EXPECT_LT((fit.model.centre_s2_mm - truth.centre_s2_mm).norm(), 4.0 * fit.model.sigma_centre_mm + 0.05);
   EXPECT_LT(fit.model.sigma_centre_mm, 0.2);
   EXPECT_NEAR(fit.centre_off_mm, (truth.centre_s1_mm - JointGeometry{2}.centre()).norm(), 0.5);
+  // A unit that turns with its bone keeps no skin turn.
+  EXPECT_GT(fit.sigma_skin_turn, 0.0);
+  EXPECT_EQ(fit.model.skin_turn, 0.0) << fit.skin_turn << " ± " << fit.sigma_skin_turn;
+}
+
+// A unit that turns on the skin by 10 % of the limb's elevation about its x
+// axis (across the limb): the fit finds the turn and its axis, and the
+// model's rotation is the bone's again.
+TEST(JointFit, FindsABallJointsSkinTurnAcrossItsLimb) {
+  JointKinematics truth = ball_truth();
+  truth.skin_turn = 0.1;
+  truth.skin_axis_s2 = Eigen::Vector3d::UnitX();
+  std::vector<Eigen::Vector3d> angles;
+  for (int i = 0; i < 1500; ++i)
+    angles.emplace_back(0.7 + 0.4 * std::sin(0.011 * i), 0.5 * std::sin(0.017 * i + 1.0), 0.1 * std::sin(0.005 * i));
+  const JointFit fit = fit_joint_kinematics(joint(2), JointGeometry{2}, poses_of(truth, angles, 13), "motion.csv");
+  std::printf("%s\n", describe(joint(2), fit).c_str());
+  const JointKinematics& m = fit.model;
+  EXPECT_LT(m.sigma_skin_turn, 0.01);
+  EXPECT_NEAR(m.skin_turn, truth.skin_turn, 4.0 * m.sigma_skin_turn);
+  EXPECT_LT(rad2deg(std::acos(std::min(1.0, m.skin_axis_s2.dot(truth.skin_axis_s2)))), 10.0);
+  EXPECT_LT(m.rms_mm, 0.5);
+  EXPECT_NE(describe(joint(2), fit).find("per turn of θ about"), std::string::npos);
+  for (const Eigen::Vector3d& a : {Eigen::Vector3d(0.4, 0.2, 0.0), Eigen::Vector3d(1.0, -0.3, 0.1)}) {
+    const Eigen::Matrix3d B = rot_vec(a) * truth.zero_R;
+    const Pose unit = truth.ball_pose(B);
+    EXPECT_LT(rad2deg(rot_log(m.ball_bone(unit.R) * B.transpose()).norm()), 0.3) << a.transpose();
+    EXPECT_LT((m.ball_pose(m.ball_bone(unit.R)).t - unit.t).norm(), 0.3) << a.transpose();
+  }
 }
 
 void expect_refused(const Joint& j, const JointGeometry& nominal, const std::vector<PoseSample>& poses,

@@ -11,6 +11,8 @@
 #include <map>
 #include <sstream>
 
+#include "common/calibration_file.h"
+#include "common/geometry.h"
 #include "support/test_support.h"
 
 namespace magdot {
@@ -217,11 +219,12 @@ TEST(JointModel, TheKneesSkinTurnKeepsItsFiltersBeyondTheFreeBound) {
 
 // The shoulder with real magnets and skin deformation
 // (shoulder_random_real_skin: its unit sits 3° off and turns on the skin by
-// 10 % of θ about x). The skin from the holds takes the unit's mounting off
-// every R12 and φ's offset at the landmark (9-13 s, θ 90°, φ 0°): the
-// smoother's θ beyond the free bound (0.6 ×) and its φ within it; the
-// landmark without its φ leaves φ more than 1.5 × as far off.
-TEST(JointModel, ABallJointsSkinCorrectionTakesItsMountingAndPhiOffset) {
+// 10 % of θ about x). The joint calibration finds the skin turn (0.1 about
+// x, within 0.02 and 15°), and with it the joint model's rotation is the
+// bone's: the skin from the holds takes the unit's mounting off, φ at the
+// landmark (9-13 s, θ 90°, φ 0°) comes within 1.5° before its offset is
+// taken, and the smoother's θ and φ go beyond the free bound (0.6 ×).
+TEST(JointModel, ABallJointsSkinTurnAndMountingComeOffItsAngles) {
   const auto s = test::simulate_and_calibrate(
       "joint_model_shoulder_skin", "config/rigs/shoulder.yaml",
       test::read_file(test::source_path("config/scenarios/shoulder_random_real_skin.yaml")));
@@ -229,39 +232,37 @@ TEST(JointModel, ABallJointsSkinCorrectionTakesItsMountingAndPhiOffset) {
                                        "--joint", "shoulder", "--from", "14", "--to", "29", "--fit-magnets", "--out",
                                        s.cal});
   ASSERT_EQ(joint.exit_code, 0) << joint.err;
-  // θ and φ RMSE of the full smoother after the skin with `landmark`.
-  auto run = [&](const std::string& landmark) {
-    const std::string cal = s.dir + "/skin" + std::to_string(landmark.size()) + ".yaml";
-    const auto skin = test::run_magdot({"calibrate", "skin", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
-                                        "--joint", "shoulder", "--zero", "1:5", "--landmark", landmark, "--out", cal});
-    EXPECT_EQ(skin.exit_code, 0) << skin.err;
-    std::printf("%s", skin.out.c_str());
-    EXPECT_NE(skin.out.find("the unit's mounting from the zero hold"), std::string::npos) << skin.out;
-    const std::string out = cal + ".csv";
-    const auto r = test::run_magdot({"replay", "--rig", s.rig, "--cal", cal, "--input", s.session, "--model", "joint",
-                                     "--smooth", "full", "--out", out});
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    const auto e = test::run_magdot({"eval", "--truth", s.truth, "--angles", out, "--skip", "29"});
-    EXPECT_EQ(e.exit_code, 0) << e.err;
-    std::printf("%s", e.out.c_str());
-    std::istringstream rows(e.out);
-    std::string line, joint_id, angle, n;
-    std::getline(rows, line);
-    std::pair<double, double> rmse;
-    for (double* v : {&rmse.first, &rmse.second}) {
-      rows >> joint_id >> angle >> n >> *v;
-      std::getline(rows, line);
-    }
-    return rmse;
-  };
-  const auto with_phi = run("9:13:90:0"), without_phi = run("9:13:90");
+  std::printf("%s", joint.out.c_str());
+  const JointKinematics model = calibration::load_calibration(s.cal).joint_models.at("shoulder");
+  EXPECT_NEAR(model.skin_turn, 0.1, 0.02);
+  EXPECT_LT(rad2deg(std::acos(std::min(1.0, model.skin_axis_s2.x()))), 15.0) << model.skin_axis_s2.transpose();
+  const std::string cal = s.dir + "/skin.yaml";
+  const auto skin = test::run_magdot({"calibrate", "skin", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
+                                      "--joint", "shoulder", "--zero", "1:5", "--landmark", "9:13:90:0", "--out", cal});
+  ASSERT_EQ(skin.exit_code, 0) << skin.err;
+  std::printf("%s", skin.out.c_str());
+  EXPECT_NE(skin.out.find("the unit's mounting from the zero hold"), std::string::npos) << skin.out;
+  EXPECT_LT(std::abs(calibration::load_calibration(cal).joints.at("shoulder").phi_zero_deg), 1.5) << skin.out;
+  const std::string out = s.dir + "/full.csv";
+  const auto r = test::run_magdot({"replay", "--rig", s.rig, "--cal", cal, "--input", s.session, "--model", "joint",
+                                   "--smooth", "full", "--out", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto e = test::run_magdot({"eval", "--truth", s.truth, "--angles", out, "--skip", "29"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  std::printf("%s", e.out.c_str());
   const auto b = test::run_magdot({"crlb", "--rig", s.rig, "--scenario", s.scenario, "--skip", "29"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const double theta_bound = figure(b.out, 3), phi_bound = figure(b.out, 5);
   std::printf("free bound %.3f/%.3f\n", theta_bound, phi_bound);
-  EXPECT_LT(with_phi.first, 0.6 * theta_bound);
-  EXPECT_LT(with_phi.second, phi_bound);
-  EXPECT_GT(without_phi.second, 1.5 * with_phi.second);
+  std::istringstream rows(e.out);
+  std::string line, joint_id, angle, n;
+  std::getline(rows, line);
+  for (double bound : {theta_bound, phi_bound}) {
+    double rmse = 0.0;
+    rows >> joint_id >> angle >> n >> rmse;
+    std::getline(rows, line);
+    EXPECT_LT(rmse, 0.6 * bound) << angle;
+  }
 }
 
 TEST(JointModel, AMotionThatDoesNotExciteTheJointIsRefusedByName) {

@@ -1,8 +1,8 @@
 // The constrained tracker's cost function: its analytic Jacobians (the pose
 // through the hinge's axis or the ball's centre, and the shared field turned
 // into S2) against central differences (Ceres' GradientChecker), on either
-// unit, for a hinge (with and without a skin turn) and a ball joint, with a
-// unit's own background and with the shared field.
+// unit, for a hinge and a ball joint (each with and without a skin turn),
+// with a unit's own background and with the shared field.
 #include "tracking/constrained_residual.h"
 
 #include <gtest/gtest.h>
@@ -23,6 +23,7 @@ struct Case {
 JointKinematics kinematics(int dof, double skin_turn = 0.0) {
   JointKinematics k;
   k.skin_turn = skin_turn;
+  k.skin_axis_s2 = Eigen::Vector3d(1.0, 0.2, -0.1).normalized();
   k.dof = dof;
   k.axis_s1 = Eigen::Vector3d(0.05, -0.03, 1.0).normalized();
   k.zero_R = rot_z(181.0) * rot_x(2.0);
@@ -54,7 +55,8 @@ INSTANTIATE_TEST_SUITE_P(Models, ConstrainedResidualJacobians,
                          ::testing::Values(Case{1, true, false}, Case{1, false, false}, Case{1, true, true},
                                            Case{1, false, true}, Case{2, true, false}, Case{2, false, false},
                                            Case{2, true, true}, Case{2, false, true}, Case{1, true, false, 0.12},
-                                           Case{1, false, true, -0.08}),
+                                           Case{1, false, true, -0.08}, Case{2, true, false, 0.1},
+                                           Case{2, false, true, -0.12}),
                          [](const auto& info) {
                            return std::string(info.param.dof == 1 ? "Hinge" : "Ball") +
                                   (info.param.skin_turn != 0.0 ? "SkinTurn" : "") +
@@ -97,6 +99,27 @@ TEST(ConstrainedPose, AHingesSkinTurnTurnsTheUnitBeyondItsArc) {
     // A point off the axis on the unit does not stay on the arc.
     const Eigen::Vector3d off = k.centre_s2_mm + Eigen::Vector3d(5.0, 0.0, 0.0);
     EXPECT_GT((p.apply(off) - (p.t + k.hinge_arc(a) * off)).norm(), 0.1);
+  }
+}
+
+// A ball joint's skin turn turns the unit about its own origin by s θ,
+// θ the bone's elevation, while the bone turns about the centre: the
+// joint's rotation is the bone's, and the unit's pose gives it back.
+TEST(ConstrainedPose, ABallJointsSkinTurnTurnsTheUnitOnItsBone) {
+  const double s = 0.1;
+  const JointKinematics k = kinematics(2, s);
+  const Eigen::Matrix3d R0 = rot_z(30.0) * rot_y(40.0) * rot_z(180.0);
+  for (double a : {-0.3, 0.1, 0.3}) {
+    const double q[3] = {0.3 * a, a, -0.2 * a};
+    const Pose p = constrained_pose(k, R0, q);
+    const Eigen::Matrix3d B = joint_rotation(k, R0, q);
+    const double theta = std::acos((B * k.limb_axis_s2).z());
+    ASSERT_GT(theta, 0.3);
+    EXPECT_LT((rot_log(B.transpose() * p.R) - s * theta * k.skin_axis_s2).norm(), 1e-12);
+    EXPECT_LT((p.t + B * k.centre_s2_mm - k.centre_s1_mm).norm(), 1e-9);
+    EXPECT_LT(rot_log(k.ball_bone(p.R) * B.transpose()).norm(), 1e-12);
+    // The centre does not stay put in the unit's frame.
+    EXPECT_GT((p.apply(k.centre_s2_mm) - k.centre_s1_mm).norm(), 0.5);
   }
 }
 
