@@ -167,7 +167,10 @@ BallSkinTurn fit_ball_skin_turn(const std::vector<PoseSample>& poses, const Join
           (4.0 * h * h);
     }
   out.turn = out.across * r.x;
-  out.covariance = 2.0 * H.inverse() * std::max(1.0, at.chi2 / at.dof);
+  // A likelihood not curved up both ways there resolves no turn.
+  const bool curved = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(H).eigenvalues().minCoeff() > 0.0;
+  out.covariance = curved ? Eigen::Matrix2d(2.0 * H.inverse() * std::max(1.0, at.chi2 / at.dof))
+                          : Eigen::Matrix2d::Identity() * std::numeric_limits<double>::infinity();
   return out;
 }
 
@@ -264,7 +267,8 @@ JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, 
     fit.skin_turn = b.turn.norm();
     if (fit.skin_turn > 0.0) {
       const Eigen::Vector2d x = b.across.transpose() * b.turn, u = x / fit.skin_turn;
-      fit.sigma_skin_turn = std::sqrt(std::max(0.0, u.dot(b.covariance * u)));
+      fit.sigma_skin_turn = b.covariance.allFinite() ? std::sqrt(u.dot(b.covariance * u))
+                                                     : std::numeric_limits<double>::infinity();
       if (fit.skin_turn >= kBallSkinTurnSignificance * fit.sigma_skin_turn) {
         m = with_ball_skin_turn(m, b.turn);
         m.sigma_skin_turn = fit.sigma_skin_turn;

@@ -369,9 +369,10 @@ std::string calibration_yaml(const Calibration& cal) {
       out += "      zero_R: ";
       put_rotation(out, m.zero_R);
       out += "\n";
+    }
+    if (m.dof == 1 || m.skin_turn != 0.0)
       put(out, "      skin_turn: %.8f\n      sigma_skin_turn: %.8f\n", m.skin_turn, m.sigma_skin_turn);
-    } else if (m.skin_turn != 0.0) {
-      put(out, "      skin_turn: %.8f\n      sigma_skin_turn: %.8f\n", m.skin_turn, m.sigma_skin_turn);
+    if (m.dof == 2 && m.skin_turn != 0.0) {
       put(out, "      skin_axis_s2: [%.12f, %.12f, %.12f]\n", m.skin_axis_s2.x(), m.skin_axis_s2.y(), m.skin_axis_s2.z());
       put(out, "      limb_axis_s2: [%.12f, %.12f, %.12f]\n", m.limb_axis_s2.x(), m.limb_axis_s2.y(), m.limb_axis_s2.z());
     }
