@@ -84,6 +84,9 @@ done
 # [skin: then `calibrate skin` from the holds at 1-5 s and 9-13 s (90°);
 #  skin:PHI the same, the landmark's φ PHI too (a 2-DoF joint)]
 # The window is -, T1 (from 0) or T0:T1; the evaluation starts at its end.
+# The filters' motion noise: each joint's maximum-likelihood value in each
+# window of this many seconds (replay --motion-noise-window).
+motion_window=20
 beyond=(
   "elbow elbow_sweep elbow 15 rig"
   "knee knee_gait knee 15 rig"
@@ -118,10 +121,11 @@ ratio() {  # "a[/b]" over "c[/d]"
   echo "joint), then replayed with the free solve and with the joint model (\`--model joint\`:"
   echo "the joint's rotation and one shared field), per frame and through the motion filters"
   echo "(\`--smooth causal\` and \`full\`, the motion noise each joint's maximum-likelihood"
-  echo "value), evaluated after the first 15 s. Bounds of \`magdot crlb\`: the free per-frame"
+  echo "value in each window of $motion_window s, \`--motion-noise-window $motion_window\`), evaluated after the"
+  echo "first 15 s. Bounds of \`magdot crlb\`: the free per-frame"
   echo "solve (free), the joint's kinematics known (joint), and with one field (joint+field);"
-  echo "the filters' own bound is \`crlb --model joint+field --smooth ... --motion-noise Q\`"
-  echo "with replay's Q. The \`_real\` scenarios draw each magnet within its tolerances (3 %"
+  echo "the filters' own bound is \`crlb --model joint+field --smooth ... --motion-noise Q1,Q2,...\`"
+  echo "\`--motion-noise-window $motion_window\` with replay's windows' Q. The \`_real\` scenarios draw each magnet within its tolerances (3 %"
   echo "moment, 2° direction, 0.3 mm position); the tracker assumes the rig's magnets, or, in the"
   echo "rows marked \"magnets fitted\", those \`calibrate joint --fit-magnets\` found in the same 15 s."
   echo "The \`_skin\` scenarios deform the skin too (the distal unit turns on it by 10 % of the"
@@ -172,10 +176,11 @@ for c in "${beyond[@]}"; do
   for run in free:none joint:none joint:causal joint:full; do
     m=${run%%:*}; f=${run##*:}
     c="$d/cal.yaml"; [ "$m" = free ] && c=$free_cal
-    "$magdot" replay --rig "$r" --cal "$c" --input "$d/session.csv" --model "$m" --smooth "$f" \
+    window=(); [ "$f" != none ] && window=(--motion-noise-window "$motion_window")
+    "$magdot" replay --rig "$r" --cal "$c" --input "$d/session.csv" --model "$m" --smooth "$f" "${window[@]}" \
       --out "$d/$m-$f.csv" > "$d/$m-$f.out"
     "$magdot" eval --truth "$d/truth.csv" --angles "$d/$m-$f.csv" --skip "$skip" > "$d/$m-$f.eval"
-    q[$f]=$(sed -n 's/.*motion noise \([0-9.e+-]*\).*/\1/p' "$d/$m-$f.out")
+    q[$f]=$(sed -n 's/.*motion noise \([0-9.e+,-]*\) deg.*/\1/p' "$d/$m-$f.out")
   done
   # The skin rows' bounds over the evaluated frames: at their zero hold a
   # 2-DoF joint's φ is not defined.
@@ -185,7 +190,7 @@ for c in "${beyond[@]}"; do
   done
   for f in causal full; do
     "$magdot" crlb --rig "$r" --scenario "$s" --model joint+field --smooth "$f" --motion-noise "${q[$f]}" \
-      "${bskip[@]}" > "$d/crlb-$f.txt"
+      --motion-noise-window "$motion_window" "${bskip[@]}" > "$d/crlb-$f.txt"
   done
   fb=$(bound_of "$d/crlb-free.txt"); causal=$(rmse "$d/joint-causal.eval"); full=$(rmse "$d/joint-full.eval")
   echo "| $name | $fb | $(rmse "$d/free-none.eval") | $(bound_of "$d/crlb-joint.txt") | $(bound_of "$d/crlb-joint+field.txt") |" \

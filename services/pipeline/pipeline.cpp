@@ -174,6 +174,7 @@ Pipeline::Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking
     : rig_(cal ? cal->with_magnets(rig) : rig), cal_(cal), corrector_(rig, cal), method_(method), options_(options),
       smoothing_(smoothing) {
   if (cal) cal->check_against(rig);
+  tracking::check_motion_noise_schedule(smoothing_);
 }
 
 PipelineCounts Pipeline::track(FrameSource& source, const EstimateSink& sink,
@@ -243,8 +244,13 @@ PipelineCounts Pipeline::replay(FrameSource& source, const std::string& angles_o
       if (held[i].joint == &j) rows.push_back(i), ms.push_back(held[i].m);
     if (rows.empty()) continue;
     tracking::SmoothingOptions o = smoothing_;
-    if (!(o.motion_noise > 0)) o.motion_noise = tracking::estimate_motion_noise(ms, j.dof);
-    motion_noise_[j.id] = o.motion_noise;
+    if (o.motion_noise_window_s > 0 && !(o.motion_noise > 0)) {
+      o.motion_noise_schedule = tracking::estimate_motion_noise_schedule(ms, j.dof, o.motion_noise_window_s);
+      motion_noise_[j.id] = o.motion_noise_schedule;
+    } else {
+      if (!(o.motion_noise > 0)) o.motion_noise = tracking::estimate_motion_noise(ms, j.dof);
+      motion_noise_[j.id] = {o.motion_noise};
+    }
     size_t next = 0;
     tracking::JointSmoother smoother(j.dof, o, [&](double, const tracking::JointEstimate& e) {
       Held& h = held[rows[next++]];

@@ -114,7 +114,8 @@ class TrackingStage {
 class Pipeline {
  public:
   // `smoothing` is replay's: with a motion noise of 0, each joint's is its
-  // maximum-likelihood estimate from the whole recording (motion_noise()).
+  // maximum-likelihood estimate from the whole recording, or from each
+  // window of motion_noise_window_s (motion_noise()).
   Pipeline(const Rig& rig, const calibration::Calibration* cal, tracking::Method method,
            tracking::LocalizerOptions options, tracking::SmoothingOptions smoothing = {});
   // Tracks every joint of the frames of `source`: each estimate, at the
@@ -131,8 +132,9 @@ class Pipeline {
                        const std::function<void(double)>& progress);
   PipelineCounts replay(const std::string& recording, const std::string& angles_out,
                         const std::function<void(double)>& progress);
-  // Per joint, the motion noise (deg²/s³) the last replay's filter used.
-  const std::map<std::string, double>& motion_noise() const { return motion_noise_; }
+  // Per joint, the motion noise (deg²/s³) the last replay's filter used:
+  // one value, or one per window.
+  const std::map<std::string, std::vector<double>>& motion_noise() const { return motion_noise_; }
   // Every later track() also gives each solved pair to `s`.
   void on_pair(PairSink s) { pair_sink_ = std::move(s); }
   // Joints tracked on `n` threads (1: on this one); the output is the same.
@@ -146,7 +148,7 @@ class Pipeline {
   tracking::Method method_;
   tracking::LocalizerOptions options_;
   tracking::SmoothingOptions smoothing_;
-  std::map<std::string, double> motion_noise_;
+  std::map<std::string, std::vector<double>> motion_noise_;
   size_t threads_ = 1;
 };
 

@@ -154,9 +154,26 @@ std::vector<std::pair<double, double>> AngleTrack::smoothed(size_t count) const 
   return r;
 }
 
+double SmoothingOptions::motion_noise_at(double t_s) const {
+  if (motion_noise_schedule.empty() || !(motion_noise_window_s > 0)) return motion_noise;
+  const double k = std::floor(t_s / motion_noise_window_s);
+  const size_t last = motion_noise_schedule.size() - 1;
+  return motion_noise_schedule[k <= 0 ? 0 : std::min(last, static_cast<size_t>(k))];
+}
+
+void check_motion_noise_schedule(const SmoothingOptions& o) {
+  if (o.motion_noise_schedule.empty()) return;
+  if (!(o.motion_noise_window_s > 0))
+    fail("", 0, "--motion-noise-window", "a motion noise per window needs the windows' length in seconds");
+  for (double q : o.motion_noise_schedule)
+    if (!(q > 0) || !std::isfinite(q)) fail("", 0, "--motion-noise", "every window's motion noise must be > 0");
+}
+
 JointSmoother::JointSmoother(int dof, const SmoothingOptions& options, Emit emit)
     : dof_(dof), o_(options), emit_(std::move(emit)), theta_(options.motion_noise, false, o_.mode != Smoothing::kCausal),
       phi_(options.motion_noise, true, o_.mode != Smoothing::kCausal) {
+  check_motion_noise_schedule(o_);
+  if (!o_.motion_noise_schedule.empty()) return;
   if (!(o_.motion_noise > 0) || !std::isfinite(o_.motion_noise))
     fail("", 0, "--motion-noise", "a live filter needs a motion noise > 0 (deg^2/s^3)");
 }
@@ -187,6 +204,10 @@ JointEstimate JointSmoother::with_posterior(JointEstimate e, std::pair<double, d
 }
 
 void JointSmoother::push(double t_s, const JointEstimate& e) {
+  if (!o_.motion_noise_schedule.empty()) {
+    theta_.set_motion_noise(o_.motion_noise_at(t_s));
+    phi_.set_motion_noise(o_.motion_noise_at(t_s));
+  }
   bool downweighted = false;
   update_tracks(theta_, phi_, dof_, measurement_of(t_s, e), &downweighted);
   if (downweighted) ++downweighted_;
@@ -236,6 +257,21 @@ double estimate_motion_noise(const std::vector<AngleMeasurement>& rows, int dof)
     if (curvature < 0) g += kStep * 0.5 * (a - c) / curvature;
   }
   return std::pow(10.0, g);
+}
+
+std::vector<double> estimate_motion_noise_schedule(const std::vector<AngleMeasurement>& rows, int dof,
+                                                   double window_s) {
+  std::vector<double> out;
+  if (rows.empty() || !(window_s > 0)) return out;
+  const double whole = estimate_motion_noise(rows, dof);
+  std::vector<std::vector<AngleMeasurement>> windows;
+  for (const auto& m : rows) {
+    const size_t k = m.t_s > 0 ? static_cast<size_t>(std::floor(m.t_s / window_s)) : 0;
+    if (windows.size() <= k) windows.resize(k + 1);
+    windows[k].push_back(m);
+  }
+  for (const auto& w : windows) out.push_back(w.size() >= kMinWindowRows ? estimate_motion_noise(w, dof) : whole);
+  return out;
 }
 
 }  // namespace magdot::tracking

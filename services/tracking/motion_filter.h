@@ -48,7 +48,18 @@ struct SmoothingOptions {
   // q (deg²/s³); 0 asks for its maximum-likelihood estimate from the whole
   // recording, per joint (offline only).
   double motion_noise = kHumanMotionNoise;
+  // Offline only: q in windows of this many seconds of frame time (window k
+  // from k·W to (k + 1)·W), one value each (the last holds beyond it); with
+  // motion_noise 0 each window's maximum-likelihood q. 0: one q throughout.
+  double motion_noise_window_s = 0.0;
+  std::vector<double> motion_noise_schedule;
+  // q at frame time t_s.
+  double motion_noise_at(double t_s) const;
 };
+
+// Throws Error naming the option where `o` has a motion noise per window
+// but no windows' length, or a window's is not > 0.
+void check_motion_noise_schedule(const SmoothingOptions& o);
 
 // "none", "causal", "lag:SECONDS" or "full"; throws Error naming `option`.
 SmoothingOptions parse_smoothing(const std::string& option, const std::string& value);
@@ -66,6 +77,8 @@ class AngleTrack {
   };
   // `hold`: keep the steps for smoothing (a causal filter needs only the last).
   AngleTrack(double q, bool circular, bool hold = true) : q_(q), circular_(circular), hold_(hold) {}
+  // q from the next step on.
+  void set_motion_noise(double q) { q_ = q; }
   // A measurement z of variance r at t_s (r not finite: none, a prediction
   // only). Returns its log-likelihood under the track (0 for a start or a
   // prediction); `downweighted` tells whether the gate raised r.
@@ -134,5 +147,11 @@ JointEstimate estimate_of(const AngleMeasurement& m);
 // the innovations' likelihood over q from 1e-1 to 1e8, on a grid of eighth
 // decades refined by a parabola through the best three.
 double estimate_motion_noise(const std::vector<AngleMeasurement>& rows, int dof);
+// The maximum-likelihood q of each window of `window_s` seconds, each from
+// its own rows (a window of fewer than kMinWindowRows: the whole
+// recording's), up to the last row's window.
+constexpr size_t kMinWindowRows = 50;
+std::vector<double> estimate_motion_noise_schedule(const std::vector<AngleMeasurement>& rows, int dof,
+                                                   double window_s);
 
 }  // namespace magdot::tracking

@@ -36,10 +36,12 @@ struct Replayed {
 };
 
 Replayed replay(const test::CalibratedSession& s, const std::string& model, const std::string& smooth,
-               const std::string& skip_s = "15") {
-  const std::string out = s.dir + "/" + model + "-" + smooth + ".csv";
-  const auto r = test::run_magdot({"replay", "--rig", s.rig, "--cal", s.cal, "--input", s.session, "--model", model,
-                                   "--smooth", smooth, "--out", out});
+               const std::string& skip_s = "15", const std::vector<std::string>& extra = {}) {
+  const std::string out = s.dir + "/" + model + "-" + smooth + (extra.empty() ? "" : "-windows") + ".csv";
+  std::vector<std::string> args = {"replay", "--rig", s.rig, "--cal", s.cal, "--input", s.session, "--model", model,
+                                   "--smooth", smooth, "--out", out};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const auto r = test::run_magdot(args);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   Replayed run{};
   const size_t at = r.out.find("motion noise ");
@@ -120,6 +122,30 @@ TEST(JointModel, TheKneesKinematicsRefinedOnTheReadingsLeaveNoBend) {
   EXPECT_LT(joint.rmse, 1.15 * field_bound);
   EXPECT_LT(std::abs(mean), 0.15);
   EXPECT_GT(joint.within_2sigma, 0.93);
+}
+
+// The knee walks, jogs and runs a minute each: their maximum-likelihood
+// motion noise differs 10×, so one q for the whole recording leaves both
+// filters short of their own bound. A q per 20 s window (`--motion-noise-window
+// 20`) brings each within 1.15 × the bound of its own prior, the same
+// windows' q (`crlb --motion-noise Q1,Q2,... --motion-noise-window 20`).
+TEST(JointModel, TheKneesFiltersWithAMotionNoisePerWindowReachTheirOwnBound) {
+  const auto s = with_joint_calibrated("joint_model_knee_windows", "config/rigs/knee.yaml",
+                                       "config/scenarios/knee_gait.yaml", "knee");
+  const std::vector<std::string> window = {"--motion-noise-window", "20"};
+  for (const std::string smooth : {"causal", "full"}) {
+    const Replayed one = replay(s, "joint", smooth), windows = replay(s, "joint", smooth, "15", window);
+    EXPECT_NE(windows.motion_noise.find(','), std::string::npos) << windows.motion_noise;
+    std::vector<std::string> args = {"--model", "joint+field", "--smooth", smooth, "--skip", "15", "--motion-noise",
+                                     windows.motion_noise};
+    args.insert(args.end(), window.begin(), window.end());
+    const double own = bound(s, args);
+    std::printf("%s: one q %.3f°, per window %.3f°, its own bound %.3f°\n", smooth.c_str(), one.rmse, windows.rmse,
+                own);
+    EXPECT_LT(windows.rmse, 0.9 * one.rmse);
+    EXPECT_LT(windows.rmse, 1.15 * own);
+    EXPECT_GT(windows.within_2sigma, 0.93);
+  }
 }
 
 // Real magnets, off the rig's by their tolerances (knee_gait_real): with the

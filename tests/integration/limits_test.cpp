@@ -210,6 +210,20 @@ std::vector<Case> cases() {
         },
         "^magdot: DIR/s\\.yaml:\\d+: " + says);
   }
+  // crlb's motion noise: a list needs its windows' length, and each is a number
+  add("crlb", "a motion noise per window without --motion-noise-window",
+      [&, hold](auto d) {
+        return std::vector<std::string>{"crlb", "--rig", f.rig, "--scenario", put(d, "s.yaml", hold), "--smooth",
+                                        "full", "--motion-noise", "1e4,2e5", "--out", out(d)};
+      },
+      "^magdot: --motion-noise-window: a motion noise per window needs the windows' length in seconds$");
+  add("crlb", "a motion noise list with an empty entry",
+      [&, hold](auto d) {
+        return std::vector<std::string>{"crlb", "--rig", f.rig, "--scenario", put(d, "s.yaml", hold), "--smooth",
+                                        "full", "--motion-noise", "1e4,,2e5", "--motion-noise-window", "20", "--out",
+                                        out(d)};
+      },
+      "^magdot: --motion-noise: must be a number > 0, a list of them \\(Q1,Q2,\\.\\.\\.\\)", 105);
   // calibrate
   add("calibrate thermal", "missing input",
       [&](auto d) { return std::vector<std::string>{"calibrate", "thermal", "--rig", f.rig, "--input", d + "/none.csv", "--out", out(d, "cal.yaml")}; },

@@ -292,6 +292,42 @@ TEST(MotionFilter, TheMaximumLikelihoodMotionNoiseIsTheTrackOne) {
   }
 }
 
+// A quiet half minute (q 1e3) then a brisk one (1e6): the maximum-likelihood
+// q of each 30 s window is that window's, and the smoother with them beats
+// the one with a single q for both, its σ still honest.
+TEST(MotionFilter, AMotionNoisePerWindowFollowsTheMotion) {
+  const Track quiet = draw_track(1.0e3, kRate, 30.0, kSigma, 21), brisk = draw_track(1.0e6, kRate, 30.0, kSigma, 22);
+  Track tr = quiet;
+  const double shift = quiet.truth.back() - brisk.truth.front();
+  for (size_t k = 0; k < brisk.t.size(); ++k) {
+    tr.t.push_back(30.0 + brisk.t[k]);
+    tr.truth.push_back(brisk.truth[k] + shift);
+    tr.z.push_back(brisk.z[k] + shift);
+  }
+  std::vector<AngleMeasurement> ms;
+  for (size_t k = 0; k < tr.t.size(); ++k) ms.push_back({tr.t[k], {tr.z[k], 0.0}, kSigma, 0.0, 1.0, kQualityOk});
+  const std::vector<double> qs = estimate_motion_noise_schedule(ms, 1, 30.0);
+  ASSERT_EQ(qs.size(), 2u);
+  std::printf("per window: %.3g, %.3g; whole: %.3g\n", qs[0], qs[1], estimate_motion_noise(ms, 1));
+  EXPECT_GT(qs[0], 1.0e3 / 1.6);
+  EXPECT_LT(qs[0], 1.0e3 * 1.6);
+  EXPECT_GT(qs[1], 1.0e6 / 1.6);
+  EXPECT_LT(qs[1], 1.0e6 * 1.6);
+  SmoothingOptions windows = mode(Smoothing::kFull, 1.0);
+  windows.motion_noise_window_s = 30.0;
+  windows.motion_noise_schedule = qs;
+  const Score per_window = score(tr, run(tr, kSigma, windows), 100);
+  const Score one = score(tr, run(tr, kSigma, mode(Smoothing::kFull, estimate_motion_noise(ms, 1))), 100);
+  std::printf("full smoother: rmse %.3f per window, %.3f with one q; within 2σ %.3f\n", per_window.rmse, one.rmse,
+              per_window.within_2sigma);
+  EXPECT_LT(per_window.rmse, 0.9 * one.rmse);
+  EXPECT_GT(per_window.within_2sigma, 0.93);
+  EXPECT_LT(per_window.within_2sigma, 0.97);
+  // A schedule needs its windows' length.
+  windows.motion_noise_window_s = 0.0;
+  EXPECT_THROW(JointSmoother(1, windows, [](double, const JointEstimate&) {}), Error);
+}
+
 TEST(MotionFilter, ItsOptionIsParsedOrRefusedByName) {
   EXPECT_EQ(parse_smoothing("--smooth", "none").mode, Smoothing::kNone);
   EXPECT_EQ(parse_smoothing("--smooth", "causal").mode, Smoothing::kCausal);

@@ -85,23 +85,51 @@ inline void add_smoothing_options(CLI::App* cmd, tracking::SmoothingOptions& o, 
   char def[32];
   std::snprintf(def, sizeof def, "%g", tracking::kHumanMotionNoise);
   if (auto_noise) o.motion_noise = 0.0;
+  // Q, or offline Q1,Q2,... one per window of --motion-noise-window.
+  auto parse_noise = [](const std::string& v, std::vector<double>& qs) {
+    qs.clear();
+    size_t at = 0;
+    while (true) {
+      const size_t comma = v.find(',', at);
+      const std::string one = v.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+      char* end = nullptr;
+      const double q = std::strtod(one.c_str(), &end);
+      if (one.empty() || *end != '\0' || !std::isfinite(q) || !(q > 0)) return false;
+      qs.push_back(q);
+      if (comma == std::string::npos) return true;
+      at = comma + 1;
+    }
+  };
   cmd->add_option_function<std::string>(
          "--motion-noise",
-         [&o](const std::string& v) { o.motion_noise = v == "auto" ? 0.0 : std::strtod(v.c_str(), nullptr); },
+         [&o, parse_noise](const std::string& v) {
+           std::vector<double> qs;
+           if (v == "auto" || !parse_noise(v, qs)) {
+             o.motion_noise = 0.0;
+             return;
+           }
+           o.motion_noise = qs.front();
+           if (qs.size() > 1) o.motion_noise_schedule = qs;
+         },
          std::string("The motion prior: power spectral density of the angular acceleration (deg^2/s^3); ") +
              (auto_noise ? "auto (default): each joint's maximum-likelihood value from the recording"
-                      : std::string("default ") + def + ", sized for human motion"))
+                      : std::string("default ") + def + ", sized for human motion") +
+             (offline ? "; Q1,Q2,... one per window of --motion-noise-window" : ""))
       ->type_name(auto_noise ? "auto|Q" : "Q")
       ->check(CLI::Validator(
-          [auto_noise](std::string& v) {
+          [auto_noise, offline, parse_noise](std::string& v) {
             if (auto_noise && v == "auto") return std::string();
-            char* end = nullptr;
-            const double q = std::strtod(v.c_str(), &end);
-            return !v.empty() && *end == '\0' && std::isfinite(q) && q > 0 ? std::string()
-                                                                           : std::string("must be a number > 0") +
-                                                                                 (auto_noise ? " or auto" : "");
+            std::vector<double> qs;
+            if (parse_noise(v, qs) && (offline || qs.size() == 1)) return std::string();
+            return std::string("must be a number > 0") + (offline ? ", a list of them (Q1,Q2,...)" : "") +
+                   (auto_noise ? " or auto" : "");
           },
           "Q"));
+  if (!offline) return;
+  cmd->add_option("--motion-noise-window", o.motion_noise_window_s,
+                  "The motion noise in windows of this many seconds of frame time, one value each (Q1,Q2,... or, "
+                  "with auto, each window's maximum-likelihood value); default one for the whole recording")
+      ->check(CLI::Range(1e-3, 86400.0));
 }
 
 }  // namespace magdot::cli

@@ -89,10 +89,17 @@ void add_track_verbs(CLI::App& app) {
     const PipelineCounts c = p.replay(*source, ro->out, [&](double f) { progress.update(f); });
     progress.done();
     std::printf("%s: %s%s\n", ro->out.c_str(), format_counts(c).c_str(), cal ? "" : kUncalibrated);
-    for (const auto& [joint, q] : p.motion_noise())
-      std::printf("%s: %s filter, motion noise %.4g deg^2/s^3%s\n", joint.c_str(),
-                  tracking::smoothing_name(ro->smoothing).c_str(), q,
+    for (const auto& [joint, qs] : p.motion_noise()) {
+      std::string q;
+      char buf[32];
+      for (double v : qs) std::snprintf(buf, sizeof buf, "%s%.4g", q.empty() ? "" : ",", v), q += buf;
+      std::string windows;
+      if (qs.size() > 1)
+        std::snprintf(buf, sizeof buf, " in windows of %g s", ro->smoothing.motion_noise_window_s), windows = buf;
+      std::printf("%s: %s filter, motion noise %s deg^2/s^3%s%s\n", joint.c_str(),
+                  tracking::smoothing_name(ro->smoothing).c_str(), q.c_str(), windows.c_str(),
                   ro->smoothing.motion_noise > 0 ? "" : " (maximum likelihood)");
+    }
     write_summary(*ro, "replay", c);
   });
 
