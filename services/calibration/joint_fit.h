@@ -51,7 +51,7 @@ struct JointFit {
   // The skin turn as fitted (a ball joint's: its size) and its σ (0, 0
   // when not fitted); the model keeps it where it is significant.
   double skin_turn = 0.0, sigma_skin_turn = 0.0;
-  // A hinge refined on the readings (pipeline/hinge_refinement.h): the
+  // A model refined on the readings (pipeline/joint_refinement.h): the
   // window's Σ χ²/dof under the poses' fit and under the refined model.
   std::optional<std::pair<double, double>> refined_chi2;
 };

@@ -45,7 +45,7 @@ JointKinematics ball_at(const JointKinematics& k, const Point& x) {
     const Eigen::Vector3d e1 = k.limb_axis_s2.unitOrthogonal(), e2 = k.limb_axis_s2.cross(e1);
     const Eigen::Vector3d turn = k.skin_turn * k.skin_axis_s2 + x(6) * e1 + x(7) * e2;
     m.skin_turn = std::min(turn.norm(), kMaxSkinTurn);
-    m.skin_axis_s2 = turn.normalized();
+    if (m.skin_turn > 0.0) m.skin_axis_s2 = turn.normalized();
   }
   return m;
 }
