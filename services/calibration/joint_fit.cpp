@@ -146,8 +146,7 @@ constexpr int kBallSkinEvaluations = 300;
 BallSkinTurn fit_ball_skin_turn(const std::vector<PoseSample>& poses, const JointKinematics& k,
                                 const Eigen::Vector3d& nominal_c1) {
   BallSkinTurn out;
-  out.across.col(0) = k.limb_axis_s2.unitOrthogonal();
-  out.across.col(1) = k.limb_axis_s2.cross(out.across.col(0));
+  out.across = k.across_limb();
   auto solve = [&](const Eigen::Vector2d& x) {
     return solve_centres(on_the_bone(poses, with_ball_skin_turn(k, out.across * x)), nullptr, nominal_c1);
   };

@@ -48,6 +48,13 @@ Eigen::Matrix3d JointKinematics::ball_bone(const Eigen::Matrix3d& R12) const {
   return B;
 }
 
+Eigen::Matrix<double, 3, 2> JointKinematics::across_limb() const {
+  Eigen::Matrix<double, 3, 2> a;
+  a.col(0) = limb_axis_s2.unitOrthogonal();
+  a.col(1) = limb_axis_s2.cross(a.col(0));
+  return a;
+}
+
 namespace {
 // S2 in S1 at rest (SPEC §2): facing each other D apart.
 Eigen::Matrix3d rest_rotation() { return rot_z(180.0); }

@@ -78,6 +78,9 @@ struct JointKinematics {
   double ball_elevation(const Eigen::Matrix3d& B) const;
   // Ball: the bone's rotation B under the unit's R12 (ball_pose inverted).
   Eigen::Matrix3d ball_bone(const Eigen::Matrix3d& R12) const;
+  // Ball: two unit directions across the limb axis, in S2: the skin turn's
+  // two components.
+  Eigen::Matrix<double, 3, 2> across_limb() const;
 };
 
 // A body: segments in a tree, linked by joints (each with its own pair of

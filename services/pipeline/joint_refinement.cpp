@@ -42,8 +42,7 @@ JointKinematics ball_at(const JointKinematics& k, const Point& x) {
   m.centre_s1_mm = k.centre_s1_mm + x.segment<3>(0);
   m.centre_s2_mm = k.centre_s2_mm + x.segment<3>(3);
   if (k.skin_turn != 0.0) {
-    const Eigen::Vector3d e1 = k.limb_axis_s2.unitOrthogonal(), e2 = k.limb_axis_s2.cross(e1);
-    const Eigen::Vector3d turn = k.skin_turn * k.skin_axis_s2 + x(6) * e1 + x(7) * e2;
+    const Eigen::Vector3d turn = k.skin_turn * k.skin_axis_s2 + k.across_limb() * x.segment<2>(6);
     m.skin_turn = std::min(turn.norm(), kMaxSkinTurn);
     if (m.skin_turn > 0.0) m.skin_axis_s2 = turn.normalized();
   }
