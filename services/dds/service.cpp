@@ -1,7 +1,11 @@
 #include "dds/service.h"
 
+#include <sched.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 
 #include "common/build_info.h"
@@ -33,6 +37,19 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--wait-timeout", o.wait_timeout_s, "Seconds to wait for them before giving up (default 30)")
       ->check(CLI::Range(0.001, 86400.0));
+  app.add_option_function<std::string>(
+         "--sched", [&o](const std::string& v) { o.sched = v == "normal" ? Scheduling::kNormal : Scheduling::kBatch; },
+         "Linux scheduling policy of the service's threads: batch (default: a thread woken by a sample does not "
+         "preempt its writer, so a burst of samples is taken in one wake-up; less CPU, and on one CPU (taskset) "
+         "the least) or normal (the kernel's default, SCHED_OTHER)")
+      ->check(CLI::IsMember({"batch", "normal"}));
+}
+
+void set_scheduling(Scheduling s) {
+  sched_param p{};
+  p.sched_priority = 0;
+  if (::sched_setscheduler(0, s == Scheduling::kBatch ? SCHED_BATCH : SCHED_OTHER, &p) != 0)
+    fail("", 0, "--sched", std::string("the kernel refused the policy: ") + std::strerror(errno));
 }
 
 void throw_wait_failed(const ServiceOptions& o, const std::string& topic, const std::string& seen) {
@@ -43,11 +60,17 @@ void throw_wait_failed(const ServiceOptions& o, const std::string& topic, const 
            seen);
 }
 
-int run_service(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
+int run_service(CLI::App& app, const ServiceOptions& o, int argc, char** argv, const std::function<void()>& body) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  try {
+    set_scheduling(o.sched);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
+    return 1;
   }
   install_signal_handlers();
   enable_exit_watchdog();

@@ -11,13 +11,21 @@
 
 namespace magdot::dds {
 
+// The Linux scheduling policy of a service's threads (--sched).
+enum class Scheduling { kNormal, kBatch };
+
 struct ServiceOptions {
   int domain = -1;           // -1: MAGDOT_DOMAIN, else 0
   int wait_subscribers = 0;  // readers to wait for before taking input
   double wait_timeout_s = 30.0;
+  // Batch: a thread woken by a sample does not preempt the thread that
+  // wrote it, so the writer sends its burst (the 20 units' frames of an
+  // instant) before the reader runs, and the reader takes the burst in
+  // one wake-up instead of one a sample (docs/performance.md).
+  Scheduling sched = Scheduling::kBatch;
 };
 
-// Adds --domain, --wait-subscribers and --wait-timeout to `app`.
+// Adds --domain, --wait-subscribers, --wait-timeout and --sched to `app`.
 void add_service_options(CLI::App& app, ServiceOptions& o);
 // --domain into `domain` (0..kMaxDomain; -1 leaves it to $MAGDOT_DOMAIN).
 void add_domain_option(CLI::App& app, int& domain);
@@ -50,9 +58,15 @@ void wait_for_subscribers(const W& writer, const ServiceOptions& o, const std::s
   }
 }
 
-// Parses, installs the signal handlers and runs `body`; returns the exit
-// code: 0, 1 for bad input (magdot::Error, one line on stderr), CLI11's
-// non-zero code for a usage error, 3 for anything else.
-int run_service(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
+// Puts the calling thread, and every thread it starts from then on, under
+// `s` (SCHED_BATCH or SCHED_OTHER, neither needing a privilege); throws
+// Error naming --sched when the kernel refuses.
+void set_scheduling(Scheduling s);
+
+// Parses, sets the scheduling policy of `o` before any other thread starts,
+// installs the signal handlers and runs `body`; returns the exit code: 0, 1
+// for bad input (magdot::Error, one line on stderr), CLI11's non-zero code
+// for a usage error, 3 for anything else.
+int run_service(CLI::App& app, const ServiceOptions& o, int argc, char** argv, const std::function<void()>& body);
 
 }  // namespace magdot::dds

@@ -3,6 +3,7 @@
 // `magdot echo` records the joint angles. The live stream must carry every
 // frame and give the numbers `magdot replay` gives offline.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -297,6 +298,35 @@ TEST(Services, AnUnknownMiddlewareLogLevelIsNamed) {
       << r.err;
   r = sh("MAGDOT_DDS_LOG=warning " + echo, 60);
   EXPECT_EQ(r.err.find("MAGDOT_DDS_LOG"), std::string::npos) << r.err;
+}
+
+// Every thread of a service, the middleware's included, runs under the
+// policy of --sched: batch by default (docs/performance.md), normal when
+// asked; another name is a usage error.
+TEST(Services, RunEveryThreadUnderTheSchedulingPolicyAsked) {
+  const CalibratedSession& e = elbow();
+  const std::vector<std::pair<std::vector<std::string>, int>> cases = {{{}, SCHED_BATCH},
+                                                                       {{"--sched", "normal"}, SCHED_OTHER}};
+  for (const auto& [extra, policy] : cases) {
+    const std::string d = domain();
+    Process echo("magdot", {"echo", "magdot/calibration", "--domain", d, "--timeout", "60", "--out", e.dir + "/sched.csv"});
+    std::vector<std::string> args = {"--rig", e.rig, "--cal", e.cal, "--domain", d};
+    args.insert(args.end(), extra.begin(), extra.end());
+    Process calibration("magdot-calibration", args);
+    // Its participant is up, with its threads, once its writer is heard.
+    ASSERT_TRUE(echo.wait_for_output("matched a writer of magdot/calibration", 60)) << echo.output();
+    std::map<int, int> by_policy;
+    for (const auto& t : std::filesystem::directory_iterator("/proc/" + std::to_string(calibration.pid()) + "/task"))
+      if (const int p = ::sched_getscheduler(std::stoi(t.path().filename().string())); p >= 0)
+        ++by_policy[p];  // -1: a thread that ended since the listing
+    EXPECT_GE(by_policy[policy], 3) << "policy " << policy;
+    EXPECT_EQ(by_policy.size(), 1u) << "policy " << policy << ": a thread under another";
+    EXPECT_EQ(calibration.finish(true, 10).exit_code, 0);
+    echo.finish(true, 10);
+  }
+  const RunResult r = Process("magdot-calibration", {"--rig", e.rig, "--sched", "fifo"}).finish();
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE((r.out + r.err).find("--sched"), std::string::npos) << r.out << r.err;
 }
 
 TEST(Services, BadInputIsRefusedInOneLine) {

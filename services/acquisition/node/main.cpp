@@ -76,7 +76,7 @@ int service_main(int argc, char** argv) {
                "after the last one of each unit that reached calibration (magdot/stream_position); without one, a "
                "new session");
   dds::add_service_options(app, so);
-  return dds::run_service(app, argc, argv, [&] {
+  return dds::run_service(app, so, argc, argv, [&] {
     if (input.empty() && scenario.empty() && serial.empty())
       fail("", 0, "--input", "give a recording (--input), a scenario (--scenario) or serial lines (--serial)");
     const Rig rig = load_rig(rig_path);

@@ -22,7 +22,7 @@ int service_main(int argc, char** argv) {
                  "Seconds to wait for the other joints once one has a newer reading (default 0.1)")
       ->check(CLI::PositiveNumber);
   dds::add_service_options(app, so);
-  return dds::run_service(app, argc, argv, [&] {
+  return dds::run_service(app, so, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);
     dds::check_rig_fits(rig);
     body_model::BodyModelService service(rig, o, dds::domain_from_env(so.domain));

@@ -19,7 +19,7 @@ int service_main(int argc, char** argv) {
                  "sigma and clipped axes")
       ->check(CLI::ExistingFile);
   dds::add_service_options(app, so);
-  return dds::run_service(app, argc, argv, [&] {
+  return dds::run_service(app, so, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);
     dds::check_rig_fits(rig);
     calibration::CalibrationService service(rig, cal_path, dds::domain_from_env(so.domain));

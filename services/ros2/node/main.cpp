@@ -22,7 +22,7 @@ int service_main(int argc, char** argv) {
   app.add_option("--robot", o.robot, "Robot name of the URDF on rt/robot_description (default: the body id)");
   dds::add_service_options(app, so);
   app.footer("--wait-subscribers N waits for N readers of rt/joint_states and of rt/tf before taking input.");
-  return dds::run_service(app, argc, argv, [&] {
+  return dds::run_service(app, so, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);
     dds::check_rig_fits(rig);
     ros2::Ros2Bridge bridge(rig, o, dds::domain_from_env(so.domain));

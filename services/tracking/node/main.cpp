@@ -26,7 +26,7 @@ int service_main(int argc, char** argv) {
   cli::add_tracker_options(&app, o.localizer, &o.method);
   cli::add_smoothing_options(&app, o.smoothing, false, false);
   dds::add_service_options(app, so);
-  return dds::run_service(app, argc, argv, [&] {
+  return dds::run_service(app, so, argc, argv, [&] {
     const Rig rig = load_rig(rig_path);
     dds::check_rig_fits(rig);
     tracking::TrackingService service(rig, o, dds::domain_from_env(so.domain));
