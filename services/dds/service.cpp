@@ -67,14 +67,9 @@ int run_service(CLI::App& app, const ServiceOptions& o, int argc, char** argv, c
     return app.exit(e);
   }
   try {
-    set_scheduling(o.sched);
-  } catch (const Error& e) {
-    std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());
-    return 1;
-  }
-  install_signal_handlers();
-  enable_exit_watchdog();
-  try {
+    set_scheduling(o.sched);  // first: every thread started from here on inherits it
+    install_signal_handlers();
+    enable_exit_watchdog();
     body();
   } catch (const Error& e) {
     std::fprintf(stderr, "%s: %s\n", app.get_name().c_str(), e.what());

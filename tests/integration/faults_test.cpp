@@ -171,16 +171,15 @@ long check_against_replay(const AngleRun& run) {
   return static_cast<long>(want.size()) - matched;
 }
 
-// The issue's target for the first output after a restart is 1 s after its
-// discovery: measured 0.00-0.46 s (15 runs of the acquisition's, tracking's
-// and calibration's faults). When the first endpoint announcement between
-// two services is lost, Fast DDS repairs it at its endpoint-discovery
-// heartbeat, a fixed 1 s (EDPSimple's edp_heartbeat_period), and the output
-// comes later: seen up to 1.87 s for the acquisition and 1.22 s for
-// calibration (under the sanitizers), before a 250 ms pause after matching
-// was taken out of every start. What holds is asserted; each test prints
-// its figure.
-constexpr double kResumeHolds_s = 2.5;
+// The first output after a restart comes within 1 s of its discovery
+// (issue 8). Measured 0.01-0.42 s over 78 runs of the six faults
+// (2026-12-24: 48 alone, 30 beside two busy loops). A lost first endpoint
+// announcement between two services would be repaired only at Fast DDS's
+// endpoint-discovery heartbeat, a fixed 1 s (EDPSimple's
+// edp_heartbeat_period): that was seen (1.22-1.87 s) while every start
+// still paused 250 ms after matching, and not since. Each test prints its
+// figure.
+constexpr double kResumeHolds_s = 1.0;
 
 // Seconds from the restarted service's discovery to the first output after it.
 template <typename Sample>
@@ -247,7 +246,8 @@ TEST(Faults, KilledAcquisitionContinuesItsStream) {
               "restart, output resumed %.2f s after that\n",
               missing, gap, discovery_s(run), resumed);
   // A resuming acquisition first needs two matches with calibration (its
-  // positions, its reader), each open to the 1 s repair above.
+  // positions, its reader), each of which a lost announcement would hold
+  // to the 1 s repair above.
   EXPECT_LT(resumed, kResumeHolds_s);
   EXPECT_EQ(count_in(run.log.at("calibration"), "calibration", "unaccounted"), 0) << run.log.at("calibration");
   EXPECT_EQ(count_in(run.log.at("tracking"), "tracking", "unaccounted"), 0) << run.log.at("tracking");
