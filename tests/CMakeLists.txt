@@ -112,7 +112,7 @@ idlc_generate(TARGET ros2_cyclone_types FILES ${CMAKE_CURRENT_SOURCE_DIR}/intero
 add_executable(cyclone_ros2_peer interop/cyclone_ros2_peer.c)
 target_link_libraries(cyclone_ros2_peer PRIVATE ros2_cyclone_types CycloneDDS::ddsc)
 set_target_properties(cyclone_peer cyclone_oversize cyclone_ros2_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-magdot_test(interop_test SOURCES integration/interop_test.cpp LIBS magdot_common LABELS integration DDS)
+magdot_test(interop_test SOURCES integration/interop_test.cpp LIBS magdot_dds LABELS integration DDS)
 target_compile_definitions(interop_test PRIVATE MAGDOT_CYCLONE_PEER="${CMAKE_BINARY_DIR}/tests/cyclone_peer"
                                                 MAGDOT_CYCLONE_OVERSIZE="${CMAKE_BINARY_DIR}/tests/cyclone_oversize")
 add_dependencies(interop_test cyclone_peer cyclone_oversize magdot magdot-acquisition magdot-calibration magdot-tracking magdot-body-model)

@@ -15,6 +15,8 @@
 
 #include "common/results_csv.h"
 #include "common/rig.h"
+#include "dds/node.h"
+#include "magdot_idl/magdotPubSubTypes.h"
 #include "support/test_support.h"
 
 namespace magdot::test {
@@ -126,17 +128,28 @@ TEST_F(Cyclone, InjectedBadFramesAreRefusedAndCountedAndTheAnglesStayRight) {
   const RunResult big = Process(MAGDOT_CYCLONE_OVERSIZE, {unit}).finish(false, 60);
   ASSERT_EQ(big.exit_code, 0) << big.err;
   ASSERT_NE(big.out.find("oversize: 3 frames"), std::string::npos) << big.out;
+  // Calibration's status: each frame it handled, or dropped, is received.
+  dds::Node node("test-interop", std::stoi(d));
+  dds::Reader<msg::StatusPubSubType> status(node, dds::kStatusTopic, dds::Durability::kLatched);
   const RunResult inj = Process(MAGDOT_CYCLONE_PEER, {"inject", e.session, "10"}).finish(false, 150);
   ASSERT_EQ(inj.exit_code, 0) << inj.err;
+  // "injected: 8 bad, N frames, M flood"
+  long frames = 0, flood = 0;
+  ASSERT_EQ(std::sscanf(inj.out.c_str(), "injected: 8 bad, %ld frames, %ld flood", &frames, &flood), 2) << inj.out;
+  // The flood is acknowledged once it is in calibration's queue: it is
+  // stopped only when it has handled everything (a stop would drop what is
+  // left, counted, and no refusal could be checked).
+  const auto drained_by = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  for (unsigned long long handled = 0;
+       handled < static_cast<unsigned long long>(8 + frames + flood) && std::chrono::steady_clock::now() < drained_by;)
+    if (const auto st = status.pop(std::chrono::milliseconds(500)); st && st->service() == "calibration")
+      handled = st->received();
   const RunResult ech = echo.finish(false, 180);
   ASSERT_EQ(ech.exit_code, 0) << ech.err;
   const RunResult trk = tracking.finish(true, 30), cal = calibration.finish(true, 30);
   ASSERT_EQ(cal.exit_code, 0) << cal.err;
   ASSERT_EQ(trk.exit_code, 0) << trk.err;
   std::printf("%s%s", inj.out.c_str(), cal.err.substr(cal.err.rfind("calibration: received=")).c_str());
-  // "injected: 8 bad, N frames, M flood"
-  long frames = 0, flood = 0;
-  ASSERT_EQ(std::sscanf(inj.out.c_str(), "injected: 8 bad, %ld frames, %ld flood", &frames, &flood), 2) << inj.out;
   EXPECT_GT(flood, 1000);
   EXPECT_EQ(count_in(cal.err, "calibration", "received"), 8 + frames + flood) << cal.err;
   EXPECT_EQ(count_in(cal.err, "calibration", "published"), frames) << cal.err;
