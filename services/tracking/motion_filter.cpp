@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -28,17 +29,21 @@ double measurement_variance(double chi2_per_dof, double sigma_deg) {
 bool restarted(uint32_t quality) { return (quality & kQualityRestarted) != 0; }
 
 // One measurement into a joint's tracks (φ for 2-DoF joints only); the sum
-// of their log-likelihoods, and whether either left it out.
-double update_tracks(AngleTrack& theta, AngleTrack& phi, int dof, const AngleMeasurement& m, bool* downweighted) {
-  bool dw_theta = false, dw_phi = false;
+// of their log-likelihoods.
+double update_tracks(AngleTrack& theta, AngleTrack& phi, int dof, const AngleMeasurement& m) {
   double ll = theta.update(m.t_s, m.angles.theta_deg, measurement_variance(m.chi2_per_dof, m.sigma_theta_deg),
-                           restarted(m.quality), &dw_theta);
+                           restarted(m.quality));
   if (dof == 2)
     ll += phi.update(m.t_s, m.angles.phi_deg, measurement_variance(m.chi2_per_dof, m.sigma_phi_deg),
-                     restarted(m.quality), &dw_phi);
-  if (downweighted) *downweighted = dw_theta || dw_phi;
+                     restarted(m.quality));
   return ll;
 }
+
+// The frames either track left out, of those its history holds.
+uint32_t gated_frames(const AngleTrack& theta, const AngleTrack& phi) {
+  return theta.gated_history() | phi.gated_history();
+}
+constexpr uint32_t kMutable = (1u << kJumpWindow) - 1;
 
 }  // namespace
 
@@ -76,8 +81,14 @@ std::string smoothing_name(const SmoothingOptions& o) {
 
 double AngleTrack::out(double x) const { return circular_ ? wrap_deg(x) : x; }
 
-double AngleTrack::update(double t_s, double z, double r, bool restart, bool* downweighted) {
-  if (downweighted) *downweighted = false;
+double AngleTrack::update(double t_s, double z, double r, bool restart) {
+  bool gated = false;
+  const double ll = step(t_s, z, r, restart, &gated);
+  return ll + follow_jump();
+}
+
+double AngleTrack::step(double t_s, double z, double r, bool restart, bool* gated) {
+  *gated = false;
   Step s;
   const double dt = t_s - t_last_;
   bool start = !any_ || !std::isfinite(last_.p(0, 0)) || restart || dt <= 0 || dt > kMaxGap_s;
@@ -96,14 +107,11 @@ double AngleTrack::update(double t_s, double z, double r, bool restart, bool* do
     if (std::isfinite(r)) {
       const double y = circular_ ? wrap_deg(z - s.x_pred(0)) : z - s.x_pred(0);
       const double var = s.p_pred(0, 0) + r;
-      const bool gated = y * y > kGate * kGate * var;
+      *gated = y * y > kGate * kGate * var;
       // The likelihood's penalty stops growing at the gate: an outlier costs
       // what one at the gate would (otherwise a tiny q would gate all).
       ll = -0.5 * (std::log(2.0 * M_PI * var) + std::min(y * y / var, kGate * kGate));
-      gated_run_ = gated ? gated_run_ + 1 : 0;
-      if (gated_run_ >= kMaxGatedRun) start = true;  // the angle jumped: follow it
-      if (gated && !start && downweighted) *downweighted = true;
-      if (!gated) {
+      if (!*gated) {
         const Eigen::Vector2d k = s.p_pred.col(0) / var;
         s.x = s.x_pred + k * y;
         s.p = s.p_pred - k * k.transpose() * var;
@@ -112,19 +120,56 @@ double AngleTrack::update(double t_s, double z, double r, bool restart, bool* do
     }
   }
   if (start) {
-    gated_run_ = 0;
+    *gated = false;
+    ll = 0.0;
+    recent_count_ = 0;
     s = Step{};
     s.x << z, 0.0;
     s.p << r, 0.0, 0.0, kStartRate_deg_s * kStartRate_deg_s;
     if (!std::isfinite(r)) s.p.setConstant(std::numeric_limits<double>::quiet_NaN());
     s.x_pred = s.x;
     s.p_pred = s.p;
+  } else {
+    if (recent_count_ == kJumpWindow) {
+      std::move(recent_.begin() + 1, recent_.end(), recent_.begin());
+      --recent_count_;
+    }
+    recent_[static_cast<size_t>(recent_count_++)] = {t_s, z, r, ll, q_, *gated};
   }
+  gated_history_ = (gated_history_ << 1) | (*gated ? 1u : 0u);
   any_ = true;
   t_last_ = t_s;
   last_ = s;
   if (hold_) steps_.push_back(s);
   return ll;
+}
+
+double AngleTrack::follow_jump() {
+  int gated = 0, first = -1;
+  for (int i = 0; i < recent_count_; ++i)
+    if (recent_[static_cast<size_t>(i)].gated && gated++ == 0) first = i;
+  if (gated < kJumpGated) return 0.0;
+  // Rows the lag smoother has already written keep their steps.
+  const int n = recent_count_;
+  const int from = hold_ ? std::max(first, n - static_cast<int>(steps_.size())) : first;
+  const int count = n - from;
+  std::array<Taken, kJumpWindow> again{};
+  std::copy(recent_.begin() + from, recent_.begin() + n, again.begin());
+  // A jump costs what its kJumpGated frames cost as outliers: without that
+  // price a tiny q would find a jump everywhere and be the likeliest.
+  double ll = again[0].gated ? kJumpGated * again[0].ll : 0.0;
+  for (int i = 0; i < count; ++i) ll -= again[static_cast<size_t>(i)].ll;
+  if (hold_) steps_.erase(steps_.end() - count, steps_.end());
+  gated_history_ >>= count;
+  const double q = q_;
+  for (int i = 0; i < count; ++i) {
+    const Taken& m = again[static_cast<size_t>(i)];
+    q_ = m.q;
+    bool g = false;
+    ll += step(m.t_s, m.z, m.r, i == 0, &g);
+  }
+  q_ = q;
+  return ll + follow_jump();  // the frames taken again may show a later jump
 }
 
 std::pair<double, double> AngleTrack::filtered() const { return {out(last_.x(0)), last_.p(0, 0)}; }
@@ -208,9 +253,9 @@ void JointSmoother::push(double t_s, const JointEstimate& e) {
     theta_.set_motion_noise(o_.motion_noise_at(t_s));
     phi_.set_motion_noise(o_.motion_noise_at(t_s));
   }
-  bool downweighted = false;
-  update_tracks(theta_, phi_, dof_, measurement_of(t_s, e), &downweighted);
-  if (downweighted) ++downweighted_;
+  update_tracks(theta_, phi_, dof_, measurement_of(t_s, e));
+  // The frame kJumpWindow back is now beyond a jump's reach.
+  downweighted_final_ += (gated_frames(theta_, phi_) >> kJumpWindow) & 1u;
   // Causal: out at once, nothing held (so nothing allocated a frame).
   if (o_.mode == Smoothing::kCausal) return emit_(t_s, with_posterior(e, theta_.filtered(), phi_.filtered()));
   waiting_.emplace_back(t_s, e);
@@ -219,6 +264,10 @@ void JointSmoother::push(double t_s, const JointEstimate& e) {
     while (due < waiting_.size() && waiting_[due].first <= t_s - o_.lag_s) ++due;
     if (due) emit_front(due);
   }
+}
+
+long JointSmoother::downweighted() const {
+  return downweighted_final_ + static_cast<long>(std::bitset<32>(gated_frames(theta_, phi_) & kMutable).count());
 }
 
 void JointSmoother::finish() {
@@ -238,13 +287,9 @@ double estimate_motion_noise(const std::vector<AngleMeasurement>& rows, int dof)
   if (rows.size() < 3) return kHumanMotionNoise;
   constexpr double kFrom = -1.0, kTo = 8.0, kStep = 0.125;
   auto log_likelihood = [&](double log_q) {
-    AngleTrack theta(std::pow(10.0, log_q), false), phi(std::pow(10.0, log_q), true);
+    AngleTrack theta(std::pow(10.0, log_q), false, false), phi(std::pow(10.0, log_q), true, false);
     double ll = 0.0;
-    for (const auto& m : rows) {
-      ll += update_tracks(theta, phi, dof, m, nullptr);
-      theta.drop_front(theta.held());
-      phi.drop_front(phi.held());
-    }
+    for (const auto& m : rows) ll += update_tracks(theta, phi, dof, m);
     return ll;
   };
   std::vector<double> ll;

@@ -9,11 +9,14 @@
 //  - causal: the Kalman filter (no latency added);
 //  - lag:L: the fixed-lag smoother, each row from the frames up to L s later;
 //  - full: the Rauch–Tung–Striebel smoother over the whole recording.
-// kMaxGatedRun such innovations in a row start the track afresh at the
-// measurement. The σ written is the posterior's. Fed the per-frame Cramér-Rao bound as σ,
+// kJumpGated such innovations among kJumpWindow frames in a row say the
+// angle jumped: the track starts afresh at the first of them and takes the
+// frames since again. The σ written is the posterior's. Fed the per-frame Cramér-Rao bound as σ,
 // the same recursions give the Bayesian Cramér-Rao bound of the prior: the
 // model is linear and Gaussian, so the posterior covariance is that bound.
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <string>
@@ -37,10 +40,15 @@ constexpr double kGate = 3.0;
 constexpr double kStartRate_deg_s = 300.0;
 // A gap in a track longer than this (s) starts it afresh.
 constexpr double kMaxGap_s = 1.0;
-// So does a run of this many innovations in a row beyond the gate: the
-// angle jumped (a restart, a motion the prior does not allow), and the
-// track follows it rather than down-weighting it for ever.
-constexpr int kMaxGatedRun = 3;
+// So do this many innovations beyond the gate among this many frames in a
+// row: the angle jumped (a restart, a motion the prior does not allow), and
+// the track follows it rather than down-weighting it for ever. It starts
+// again at the first of them, so the frames since then are not left out
+// (a track that ended on predictions would hold them to the smoother);
+// one frame within the gate among them (the prediction's σ grows while it
+// gates) does not hide the jump.
+constexpr int kJumpGated = 3;
+constexpr int kJumpWindow = 5;
 
 struct SmoothingOptions {
   Smoothing mode = Smoothing::kNone;
@@ -81,8 +89,13 @@ class AngleTrack {
   void set_motion_noise(double q) { q_ = q; }
   // A measurement z of variance r at t_s (r not finite: none, a prediction
   // only). Returns its log-likelihood under the track (0 for a start or a
-  // prediction); `downweighted` tells whether the gate raised r.
-  double update(double t_s, double z, double r, bool restart, bool* downweighted = nullptr);
+  // prediction), plus, where it found a jump and took the frames since
+  // again, the change in theirs.
+  double update(double t_s, double z, double r, bool restart);
+  // Bit k: the measurement k frames back was left out by the gate. Bits
+  // below kJumpWindow can still change (a jump found takes those frames
+  // again); the others are final.
+  uint32_t gated_history() const { return gated_history_; }
   // The smoothed (angle, variance) of the first `count` steps held, from all
   // steps held (Rauch–Tung–Striebel, each segment on its own).
   std::vector<std::pair<double, double>> smoothed(size_t count) const;
@@ -92,13 +105,26 @@ class AngleTrack {
   size_t held() const { return steps_.size(); }
 
  private:
+  // A measurement as the track took it: what a jump found takes again.
+  struct Taken {
+    double t_s = 0, z = 0, r = 0, ll = 0, q = 0;
+    bool gated = false;
+  };
   double out(double x) const;
+  // One step from the newest; `gated` tells whether the gate left z out.
+  double step(double t_s, double z, double r, bool restart, bool* gated);
+  // Where kJumpGated of the frames since the last start were gated: start
+  // again at the first of them, take the rest again; the change in their
+  // log-likelihood.
+  double follow_jump();
   double q_;
   bool circular_;
   bool hold_;
   double t_last_ = 0;
   bool any_ = false;
-  int gated_run_ = 0;  // innovations beyond the gate in a row
+  std::array<Taken, kJumpWindow> recent_{};  // since the last start, oldest first
+  int recent_count_ = 0;
+  uint32_t gated_history_ = 0;
   Step last_;               // the newest step: what the next one follows
   std::deque<Step> steps_;  // the steps held for smoothing
 };
@@ -122,7 +148,8 @@ class JointSmoother {
   void push(double t_s, const JointEstimate& e);
   // Emits what waits, smoothed from the frames so far; the track goes on.
   void finish();
-  long downweighted() const { return downweighted_; }
+  // Frames the gate left out (those a jump took again are not).
+  long downweighted() const;
 
  private:
   void emit_front(size_t count);
@@ -134,7 +161,7 @@ class JointSmoother {
   Emit emit_;
   AngleTrack theta_, phi_;
   std::deque<std::pair<double, JointEstimate>> waiting_;
-  long downweighted_ = 0;
+  long downweighted_final_ = 0;  // frames left out beyond the tracks' reach back
 };
 
 

@@ -193,23 +193,55 @@ TEST(MotionFilter, AnOutlierIsDownWeightedNotAveragedIn) {
   }
 }
 
-TEST(MotionFilter, AJumpIsFollowedAfterAFewFramesBeyondTheGate) {
-  for (bool circular : {false, true}) {
-    std::vector<double> out;
-    JointSmoother f(circular ? 2 : 1, mode(Smoothing::kCausal, kQ), [&](double, const JointEstimate& e) {
-      out.push_back(circular ? e.angles.phi_deg : e.angles.theta_deg);
-    });
-    for (int k = 0; k < 200; ++k) {
-      const double a = k < 100 ? 170.0 : -110.0;  // 80° on across the wrap for φ
-      JointEstimate e = measured(circular ? 45.0 : a, kSigma);
-      e.angles.phi_deg = a;
-      e.sigma.sigma_phi_deg = kSigma;
-      f.push(k * 0.01, e);
-    }
-    EXPECT_EQ(f.downweighted(), kMaxGatedRun - 1);
-    for (int k = 100 + kMaxGatedRun - 1; k < 200; ++k)
-      EXPECT_NEAR(circular ? wrap_deg(out[k] + 110.0) : out[k] + 110.0, 0.0, 1e-6) << k;
+// The angle jumps by 80° (across the wrap for φ) at frame 100. `hidden`: one
+// frame after it still reads the old angle, within the gate of the
+// prediction, as a turn-around's frame can while the prediction's σ grows.
+std::vector<double> across_a_jump(Smoothing m, bool circular, bool hidden, long* downweighted) {
+  std::vector<double> out;
+  JointSmoother f(circular ? 2 : 1, mode(m, kQ, 0.5), [&](double, const JointEstimate& e) {
+    out.push_back(circular ? e.angles.phi_deg : e.angles.theta_deg);
+  });
+  for (int k = 0; k < 200; ++k) {
+    const double a = k < 100 || (hidden && k == 102) ? 170.0 : -110.0;
+    JointEstimate e = measured(circular ? 45.0 : a, kSigma);
+    e.angles.phi_deg = a;
+    e.sigma.sigma_phi_deg = kSigma;
+    f.push(k * 0.01, e);
   }
+  f.finish();
+  *downweighted = f.downweighted();
+  return out;
+}
+
+double off_by(double value, bool circular) { return circular ? wrap_deg(value + 110.0) : value + 110.0; }
+
+// The causal filter follows once kJumpGated frames are beyond the gate; the
+// frames it predicted through are then not counted as left out.
+TEST(MotionFilter, AJumpIsFollowedAfterAFewFramesBeyondTheGate) {
+  for (bool circular : {false, true})
+    for (bool hidden : {false, true}) {
+      long downweighted = -1;
+      const auto out = across_a_jump(Smoothing::kCausal, circular, hidden, &downweighted);
+      EXPECT_EQ(downweighted, hidden ? 1 : 0) << circular;
+      for (int k = 100 + kJumpGated - 1 + (hidden ? 1 : 0); k < 200; ++k)
+        EXPECT_NEAR(off_by(out[k], circular), 0.0, 1e-6) << circular << " " << k;
+    }
+}
+
+// The smoothers start the track again at the jump's first frame, so no row
+// after it is left to a prediction from before it.
+TEST(MotionFilter, TheSmoothersFollowAJumpFromItsFirstFrame) {
+  for (Smoothing m : {Smoothing::kFull, Smoothing::kLag})
+    for (bool circular : {false, true})
+      for (bool hidden : {false, true}) {
+        long downweighted = -1;
+        const auto out = across_a_jump(m, circular, hidden, &downweighted);
+        ASSERT_EQ(out.size(), 200u);
+        EXPECT_EQ(downweighted, hidden ? 1 : 0);
+        for (int k = 0; k < 100; ++k) EXPECT_NEAR(circular ? wrap_deg(out[k] - 170.0) : out[k] - 170.0, 0.0, 1e-6) << k;
+        for (int k = 100; k < 200; ++k)
+          EXPECT_NEAR(off_by(out[k], circular), 0.0, 1e-6) << static_cast<int>(m) << circular << hidden << " " << k;
+      }
 }
 
 TEST(MotionFilter, AFlaggedFramesLargeChiSquareWidensItsMeasurement) {
