@@ -120,10 +120,12 @@ void Calibration::check_against(const Rig& rig) const {
       fail(source, 0, "joints." + id + ".model.dof",
            std::to_string(m.dof) + " degree(s) of freedom, the rig's joint has " + std::to_string(j->dof));
     // A ball joint's skin turn goes with its limb's elevation, about the
-    // rig's limb axis.
+    // rig's limb axis as the unit's mounting turns it in S2.
     if (m.dof == 2 && m.skin_turn != 0.0 &&
-        (m.limb_axis_s2 - j->limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ()).normalized()).norm() > 1e-6)
-      fail(source, 0, "joints." + id + ".model.limb_axis_s2", "not the rig's limb axis for joint '" + id + "'");
+        !(m.limb_axis_s2.dot(j->limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ()).normalized()) >
+          std::cos(deg2rad(kMaxLimbAxisOff_deg))))
+      fail(source, 0, "joints." + id + ".model.limb_axis_s2",
+           "more than " + format_double(kMaxLimbAxisOff_deg) + "° from the rig's limb axis for joint '" + id + "'");
   }
 }
 

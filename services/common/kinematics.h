@@ -40,6 +40,9 @@ struct JointGeometry {
 
 // The largest skin turn a joint's model may have (JointKinematics).
 inline constexpr double kMaxSkinTurn = 0.3;
+// How far a ball joint's limb axis in S2 may lie from the rig's: the unit's
+// mounting on the skin turns it (a few degrees).
+inline constexpr double kMaxLimbAxisOff_deg = 15.0;
 
 // A joint's kinematics as calibrated from a free motion of it (`magdot
 // calibrate joint`): the point it turns about, the same in S1 and in S2, and
@@ -56,7 +59,8 @@ struct JointKinematics {
   // (1 + skin_turn) θ about the axis while it rides on the bone's arc, by
   // θ, about the axis's points. Ball: it turns by skin_turn θ about
   // skin_axis_s2, about its own origin, θ the bone's elevation (SPEC §2:
-  // the angle of the limb axis limb_axis_s2 from z of S1).
+  // the angle of the limb axis limb_axis_s2 from z of S1; the rig's limb
+  // axis, taken back through the unit's mounting by `calibrate skin`).
   double skin_turn = 0.0, sigma_skin_turn = 0.0;
   Eigen::Vector3d skin_axis_s2 = Eigen::Vector3d::UnitX(), limb_axis_s2 = Eigen::Vector3d::UnitZ();
   // The fit's: 1σ of the centre (mm, its worst direction) and of the axis

@@ -15,8 +15,13 @@ using Point = Eigen::Matrix<double, kParameters, 1>;
 // a point (the poses' fit's own uncertainty, a few times over), 0.01 of a
 // skin turn.
 constexpr double kTiltStep_rad = 0.005, kShiftStep_mm = 0.3, kSkinTurnStep = 0.01;
-constexpr int kMaxEvaluations = 400;
-constexpr double kChi2Tolerance = 0.05;
+// The cost is Σ χ²/dof over the frames: a 1σ move of one parameter raises
+// the window's χ² by 1, so this sum by about 1/dof, some 0.02 for a frame
+// pair's 50-odd degrees of freedom. The simplex stops at a tenth of that (at
+// 0.05 it stopped some 2σ short: the shoulder's smoother with fitted
+// magnets on shoulder_random_real_skin 0.41°/0.52°, now 0.33°/0.35°).
+constexpr int kMaxEvaluations = 4000;
+constexpr double kChi2Tolerance = 0.002;
 
 // A hinge's kinematics at x: the S1 axis tilted by x0, x1 across it; the S2
 // axis by x2, x3 (zero_R turned so that it still meets the S1 axis); the

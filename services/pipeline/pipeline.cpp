@@ -311,9 +311,37 @@ PipelineCounts Pipeline::localize(FrameSource& reader, const std::string& poses_
   return c;
 }
 
-calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibration& cal,
-                                     const std::string& recording, const std::string& joint, const SkinHolds& h,
-                                     tracking::Method method) {
+namespace {
+// The two holds' estimates of a joint, tracked with `cal`.
+struct HeldEstimates {
+  tracking::ErrorStats zero, landmark;  // used here for their means
+  std::vector<Eigen::Matrix3d> zero_R, landmark_R;
+};
+
+HeldEstimates track_holds(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
+                          const std::string& joint, const SkinHolds& h, tracking::Method method) {
+  HeldEstimates held;
+  Pipeline p(rig, &cal, method, {});
+  p.track(
+      recording,
+      [&](const Joint& j, double t, const tracking::JointEstimate& e) {
+        if (j.id != joint) return;
+        if (t >= h.zero_t0 && t <= h.zero_t1) held.zero.add(e.angles.theta_deg), held.zero_R.push_back(e.joint_R);
+        if (t >= h.landmark_t0 && t <= h.landmark_t1)
+          held.landmark.add(e.angles.theta_deg), held.landmark_R.push_back(e.joint_R);
+      },
+      {});
+  if (held.zero.n < 5)
+    fail(recording, 0, "--zero", "only " + std::to_string(held.zero.n) + " estimates of '" + joint + "' in the window");
+  if (held.landmark.n < 5)
+    fail(recording, 0, "--landmark",
+         "only " + std::to_string(held.landmark.n) + " estimates of '" + joint + "' in the window");
+  return held;
+}
+}  // namespace
+
+SkinFit fit_skin(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
+                 const std::string& joint, const SkinHolds& h, tracking::Method method) {
   const Joint* jt = rig.find_joint(joint);
   if (!jt) fail(rig.source, 0, "--joint", "unknown joint '" + joint + "'");
   if (!(h.zero_t1 > h.zero_t0)) fail("", 0, "--zero", "the window must end after it starts");
@@ -322,38 +350,38 @@ calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibrat
     fail("", 0, "--landmark", "joint '" + joint + "' is a hinge: its landmark has no φ (T2:T3:DEG)");
   calibration::Calibration without = cal;
   without.joints.erase(joint);  // fit on the raw tracker output
-  Pipeline p(rig, &without, method, {});
-  tracking::ErrorStats zero, landmark;  // used here for their means
-  std::vector<Eigen::Matrix3d> zero_R, landmark_R;
-  p.track(
-      recording,
-      [&](const Joint& j, double t, const tracking::JointEstimate& e) {
-        if (j.id != joint) return;
-        if (t >= h.zero_t0 && t <= h.zero_t1) zero.add(e.angles.theta_deg), zero_R.push_back(e.joint_R);
-        if (t >= h.landmark_t0 && t <= h.landmark_t1)
-          landmark.add(e.angles.theta_deg), landmark_R.push_back(e.joint_R);
-      },
-      {});
-  if (zero.n < 5) fail(recording, 0, "--zero", "only " + std::to_string(zero.n) + " estimates of '" + joint + "' in the window");
-  if (landmark.n < 5)
-    fail(recording, 0, "--landmark", "only " + std::to_string(landmark.n) + " estimates of '" + joint + "' in the window");
-  calibration::SkinCorrection c;
-  double held_deg = landmark.mean();
-  c.zero_deg = zero.mean();
+  HeldEstimates held = track_holds(rig, without, recording, joint, h, method);
+  SkinFit fit;
+  calibration::SkinCorrection& c = fit.skin;
+  double held_deg = held.landmark.mean();
+  c.zero_deg = held.zero.mean();
   if (jt->dof == 2) {
     // The unit's mounting from the zero hold (calibration_file.h), and the
     // landmark's angles with it taken off.
     const Eigen::Matrix3d rest = default_geometry(rig).at(joint).relative_pose({0.0, 0.0}).R;
-    c.mount_R = rest.transpose() * mean_rotation(zero_R);
+    c.mount_R = rest.transpose() * mean_rotation(held.zero_R);
+    // A skin turn goes with the bone's elevation, and B carries the
+    // mounting: the bone's limb axis in S2 is the rig's taken back through
+    // it. The holds are tracked again with that axis, whose turn at the zero
+    // hold moved the mounting found by s times its tilt.
+    const auto model = without.joint_models.find(joint);
+    if (method == tracking::Method::kJoint && model != without.joint_models.end() && model->second.skin_turn != 0.0) {
+      JointKinematics k = model->second;
+      k.limb_axis_s2 = (c.mount_R->transpose() * jt->limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ())).normalized();
+      without.joint_models[joint] = k;
+      fit.model = k;
+      held = track_holds(rig, without, recording, joint, h, method);
+      c.mount_R = rest.transpose() * mean_rotation(held.zero_R);
+    }
     c.zero_deg = 0.0;
     double theta = 0.0;
     Eigen::Vector2d phi = Eigen::Vector2d::Zero();
-    for (const auto& R : landmark_R) {
+    for (const auto& R : held.landmark_R) {
       const Angles a = joint_angles(*jt, R * c.mount_R->transpose());
       theta += a.theta_deg;
       phi += Eigen::Vector2d(std::cos(deg2rad(a.phi_deg)), std::sin(deg2rad(a.phi_deg)));
     }
-    held_deg = theta / static_cast<double>(landmark_R.size());
+    held_deg = theta / static_cast<double>(held.landmark_R.size());
     if (h.landmark_phi_deg) {
       c.landmark_phi_deg = *h.landmark_phi_deg;
       c.phi_zero_deg = wrap_deg(rad2deg(std::atan2(phi.y(), phi.x())) - *h.landmark_phi_deg);
@@ -366,7 +394,7 @@ calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibrat
   c.landmark_deg = h.landmark_deg;
   if (!(c.scale > 0.5 && c.scale < 2.0))
     fail(recording, 0, "--landmark", "implausible scale " + std::to_string(c.scale) + ": check the landmark angle and windows");
-  return c;
+  return fit;
 }
 
 namespace {

@@ -163,15 +163,22 @@ std::string summary_line(const std::string& verb, const PipelineCounts& c);
 // over [landmark_t0, landmark_t1]; returns the bias and scale that map the
 // two held θ onto 0 and the landmark; for a 2-DoF joint the unit's mounting
 // from the zero hold instead of the bias, and with `landmark_phi_deg` φ's
-// offset at the landmark (calibration_file.h). Throws Error naming the
+// offset at the landmark (calibration_file.h); for a ball joint whose model
+// holds a skin turn, the model with the bone's limb axis (SkinFit). Throws Error naming the
 // option when a window holds too few estimates or the holds are too close.
 struct SkinHolds {
   double zero_t0, zero_t1, landmark_t0, landmark_t1, landmark_deg;
   std::optional<double> landmark_phi_deg = std::nullopt;
 };
-calibration::SkinCorrection fit_skin(const Rig& rig, const calibration::Calibration& cal,
-                                     const std::string& recording, const std::string& joint, const SkinHolds& holds,
-                                     tracking::Method method = tracking::Method::kJoint);
+struct SkinFit {
+  calibration::SkinCorrection skin;
+  // A ball joint whose model holds a skin turn: the model with its limb axis
+  // the bone's (the rig's taken back through the unit's mounting), which
+  // the turn's θ follows.
+  std::optional<JointKinematics> model;
+};
+SkinFit fit_skin(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
+                 const std::string& joint, const SkinHolds& holds, tracking::Method method = tracking::Method::kJoint);
 
 // Joint calibration: tracks `joint` through [t0, t1] of a recording of its
 // free motion with the free per-frame solve (any model of the joint in

@@ -149,7 +149,7 @@ TEST(Accuracy, SkinCalibrationRemovesDeformation) {
   cal.source = r.dir + "/cal.yaml";
   calibration::fit_thermal(rig, r.dir + "/thermal.csv", cal);
   calibration::fit_bias(rig, r.dir + "/bias.csv", cal);
-  cal.joints["elbow"] = pipeline::fit_skin(rig, cal, r.dir + "/session.csv", "elbow", {1, 5, 9, 13, 90});
+  cal.joints["elbow"] = pipeline::fit_skin(rig, cal, r.dir + "/session.csv", "elbow", {1, 5, 9, 13, 90}).skin;
   pipeline::Pipeline(rig, &cal, tracking::Method::kJoint, {}).replay(r.dir + "/session.csv", r.dir + "/angles.csv", {});
   const Window calibrated = window(r, 14, 1e9);
 

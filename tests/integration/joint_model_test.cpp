@@ -147,7 +147,9 @@ TEST(JointModel, TheKneesFiltersWithAMotionNoisePerWindowReachTheirOwnBound) {
     const double own_one = bound(s, args);
     std::printf("%s: one q %.3f° (its bound %.3f°), per window %.3f° (its bound %.3f°)\n", smooth.c_str(), one.rmse,
                 own_one, windows.rmse, own);
-    if (smooth == "causal") EXPECT_LT(windows.rmse, 0.9 * one.rmse);
+    if (smooth == "causal") {
+      EXPECT_LT(windows.rmse, 0.9 * one.rmse);
+    }
     EXPECT_LT(windows.rmse, 1.15 * own);
     EXPECT_GT(windows.within_2sigma, 0.93);
   }
@@ -155,7 +157,7 @@ TEST(JointModel, TheKneesFiltersWithAMotionNoisePerWindowReachTheirOwnBound) {
 
 // Real magnets, off the rig's by their tolerances (knee_gait_real): with the
 // rig's magnets the kinematics refined on the readings take up part of the
-// magnets' error, but the smoother stays worse and its σ too small; with the
+// magnets' error, but the smoother stays worse (0.80° against 0.63°); with the
 // magnets fitted in the same 15 s (`--fit-magnets`) both filters go beyond
 // the free bound as issue 15 asks (causal under 0.85 ×, full under 0.6 ×)
 // with an honest σ.
@@ -181,8 +183,7 @@ TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
     for (const char* smooth : {"none", "causal", "full"}) runs[fit ? "fit" : "rig"][smooth] = replay(c, "joint", smooth);
   }
   std::printf("free bound %.3f\n", free_bound);
-  EXPECT_LT(runs["fit"]["full"].rmse, runs["rig"]["full"].rmse);
-  EXPECT_LT(runs["rig"]["full"].within_2sigma, 0.85);
+  EXPECT_LT(runs["fit"]["full"].rmse, 0.9 * runs["rig"]["full"].rmse);
   EXPECT_GT(runs["fit"]["full"].within_2sigma, 0.90);
   EXPECT_LT(runs["fit"]["causal"].rmse, 0.85 * free_bound);
   EXPECT_LT(runs["fit"]["full"].rmse, 0.6 * free_bound);
@@ -274,6 +275,14 @@ TEST(JointModel, ABallJointsSkinTurnAndMountingComeOffItsAngles) {
   std::printf("%s", skin.out.c_str());
   EXPECT_NE(skin.out.find("the unit's mounting from the zero hold"), std::string::npos) << skin.out;
   EXPECT_LT(std::abs(calibration::load_calibration(cal).joints.at("shoulder").phi_zero_deg), 1.5) << skin.out;
+  // The turn's θ is the bone's: its limb axis is the rig's taken back through
+  // the mounting (the scenario's 3°, of which some tilts the limb).
+  EXPECT_NE(skin.out.find("the skin turn's limb axis the bone's"), std::string::npos) << skin.out;
+  const calibration::Calibration fitted = calibration::load_calibration(cal);
+  const Eigen::Vector3d limb = fitted.joint_models.at("shoulder").limb_axis_s2;
+  const Eigen::Vector3d mounted = fitted.joints.at("shoulder").mount_R->transpose() * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(rad2deg(std::acos(std::min(1.0, limb.dot(mounted)))), 0.2) << limb.transpose();
+  EXPECT_GT(rad2deg(std::acos(std::min(1.0, limb.z()))), 0.2) << limb.transpose();
   const std::string out = s.dir + "/full.csv";
   const auto r = test::run_magdot({"replay", "--rig", s.rig, "--cal", cal, "--input", s.session, "--model", "joint",
                                    "--smooth", "full", "--out", out});

@@ -118,13 +118,19 @@ void add_calibrate_verb(CLI::App& app) {
     c.check_against(rig);
     pipeline::SkinHolds holds{z[0], z[1], l[0], l[1], l[2]};
     if (l.size() == 4) holds.landmark_phi_deg = l[3];
-    const auto fit = pipeline::fit_skin(rig, c, so->input, so->joint, holds);
+    const auto [fit, model] = pipeline::fit_skin(rig, c, so->input, so->joint, holds);
     c.joints[so->joint] = fit;
+    if (model) c.joint_models[so->joint] = *model;
     c.source = so->out;
     calibration::save_calibration(c, so->out);
     std::printf("%s: skin of %s: zero at %.3f°, scale %.5f%s", so->out.c_str(), so->joint.c_str(), fit.zero_deg,
                 fit.scale, fit.mount_R ? ", the unit's mounting from the zero hold" : "");
     if (fit.landmark_phi_deg) std::printf(", φ %+.3f° off at the landmark", fit.phi_zero_deg);
+    if (model) {
+      const Eigen::Vector3d v = rig.find_joint(so->joint)->limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ());
+      std::printf(", the skin turn's limb axis the bone's, %.2f° from the rig's",
+                  rad2deg(std::acos(std::clamp(model->limb_axis_s2.dot(v.normalized()), -1.0, 1.0))));
+    }
     std::printf("\n");
   });
 
