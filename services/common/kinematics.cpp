@@ -65,6 +65,10 @@ Eigen::Matrix3d JointGeometry::limb_turn() const {
   return Eigen::Quaterniond::FromTwoVectors(rest_rotation() * limb_axis, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
+Pose JointGeometry::skin_turn(const Angles& s) const {
+  return {rot_vec(skin_axis.normalized() * deg2rad(skin_slope * s.theta_deg)), Eigen::Vector3d::Zero()};
+}
+
 Pose JointGeometry::relative_pose(const Angles& s) const {
   const Eigen::Vector3d rest_t(0, D_mm, 0);
   const Eigen::Vector3d centre = this->centre();
@@ -173,8 +177,7 @@ std::map<std::string, Pose> Body::unit_poses(const Rig& rig, const Pose& root,
       world[i] = bone * s.child_in_distal;
       // The distal unit rides on the skin: it turns with the joint angle and
       // sits off by its remount offset.
-      Pose skin{rot_vec(g.skin_axis.normalized() * deg2rad(g.skin_slope * st.theta_deg)),
-                Eigen::Vector3d::Zero()};
+      Pose skin = g.skin_turn(st);
       auto off = skin_offsets.find(j.distal);
       if (off != skin_offsets.end()) skin = off->second * skin;
       units[j.proximal] = s1;

@@ -31,6 +31,8 @@ struct JointGeometry {
 
   // Pose of S2 in S1 for the bone's angles, before skin deformation.
   Pose relative_pose(const Angles& s) const;
+  // The distal unit's turn on the skin at those angles (about its origin).
+  Pose skin_turn(const Angles& s) const;
   // F above (2-DoF joints).
   Eigen::Matrix3d limb_turn() const;
   // The point the joint turns about, in S1: the hinge axis's (−h, D/2, 0)

@@ -123,30 +123,48 @@ AngleBound angle_bound(const Joint& joint, const Pose& truth, const Eigen::Matri
   return out;
 }
 
+namespace {
+// Below this θ (deg) a ball's twist and φ turn about the same axis.
+constexpr double kMinTiltForTwist_deg = 1e-3;
+}  // namespace
+
 AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, const Pose& truth,
                             const SensorModel& model, BoundModel m, const JointTruth& jt) {
   if (m == BoundModel::kFree) return joint_angle_crlb(u1, u2, joint, truth, model);
   if (!jt.geometry) throw std::invalid_argument("a joint model's bound needs the joint's geometry");
-  // The model's parameters: the angles (rad), then a background per unit
-  // (kJoint) or the one field in S1 (kJointField). M maps them to the
-  // twelve: the pose moves along the kinematics, b2 = R12ᵀ b1.
-  const int dof = joint.dof, k = dof + (m == BoundModel::kJoint ? 6 : 3);
+  // The model's parameters: the rotations (rad), then a background per unit
+  // (kJoint) or the one field in S1 (kJointField). A ball joint's model is
+  // its centre, so its rotations are θ, φ and the unit's turn about the limb
+  // (the twist, which SPEC §2 does not report but every frame solves). M
+  // maps them to the twelve: the pose moves along the kinematics, b2 = R12ᵀ b1.
+  // At θ = 0 the twist is φ's own turn, not one more.
+  const int dof = joint.dof, rotations = dof == 2 && jt.angles.theta_deg > kMinTiltForTwist_deg ? 3 : dof;
+  const int k = rotations + (m == BoundModel::kJoint ? 6 : 3);
   Eigen::Matrix<double, kParams, Eigen::Dynamic> M = Eigen::Matrix<double, kParams, Eigen::Dynamic>::Zero(kParams, k);
+  // The unit rides on the skin: bone · off · skin(angles), its mounting off
+  // as `truth` shows it, and the skin's turn with the angle is known to the
+  // model (calibrated), so the bound is the bone's angle's.
+  const JointGeometry& g = *jt.geometry;
+  const Pose off = g.relative_pose(jt.angles).inverse() * truth * g.skin_turn(jt.angles).inverse();
+  auto unit_pose = [&](const JointGeometry& at, const Angles& a) { return at.relative_pose(a) * off * at.skin_turn(a); };
   constexpr double kStep = 1e-6;  // rad
-  for (int a = 0; a < dof; ++a) {
+  for (int a = 0; a < rotations; ++a) {
+    JointGeometry gp = g, gm = g;
     Angles plus = jt.angles, minus = jt.angles;
-    (a == 0 ? plus.theta_deg : plus.phi_deg) += rad2deg(kStep);
-    (a == 0 ? minus.theta_deg : minus.phi_deg) -= rad2deg(kStep);
-    const Pose pp = jt.geometry->relative_pose(plus), pm = jt.geometry->relative_pose(minus);
+    double& up = a == 0 ? plus.theta_deg : a == 1 ? plus.phi_deg : gp.twist_deg;
+    double& down = a == 0 ? minus.theta_deg : a == 1 ? minus.phi_deg : gm.twist_deg;
+    up += rad2deg(kStep);
+    down -= rad2deg(kStep);
+    const Pose pp = unit_pose(gp, plus), pm = unit_pose(gm, minus);
     M.col(a) = (parameters_of(truth, pp) - parameters_of(truth, pm)) / (2 * kStep);
     if (m == BoundModel::kJointField)
       M.col(a).segment<3>(9) = (pp.R.transpose() - pm.R.transpose()) * jt.uniform_s1_uT / (2 * kStep);
   }
-  M.block<3, 3>(6, dof).setIdentity();
+  M.block<3, 3>(6, rotations).setIdentity();
   if (m == BoundModel::kJoint)
-    M.block<3, 3>(9, dof + 3).setIdentity();
+    M.block<3, 3>(9, rotations + 3).setIdentity();
   else
-    M.block<3, 3>(9, dof) = truth.R.transpose();
+    M.block<3, 3>(9, rotations) = truth.R.transpose();
   Eigen::MatrixXd Finv;
   if (!invert(Eigen::MatrixXd(M.transpose() * fisher(u1, u2, truth, model) * M), Finv)) return unobservable();
   AngleBound out;

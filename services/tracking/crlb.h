@@ -35,7 +35,8 @@ AngleBound angle_bound(const Joint& joint, const Pose& s2_in_s1, const Eigen::Ma
 // pose a function of the angles alone) and a background per unit;
 // kJointField the kinematics and one uniform field, seen in S1 and turned
 // by R12 into S2 (b2 = R12ᵀ b1), so the field's direction is one more
-// measure of the angles.
+// measure of the angles. A ball joint's kinematics are its centre: the
+// unit's turn about the limb (its twist) is a third unknown rotation.
 enum class BoundModel { kFree, kJoint, kJointField };
 
 struct JointTruth {

@@ -20,14 +20,17 @@ namespace {
 
 const Eigen::Vector3d kEarthInS1(20.0, 5.0, -45.0);
 
-// Both units' partner-magnet readings for the hinge at θ, plus a background
-// per unit or the one field in S1 turned into S2 (the models' predictions).
-Eigen::VectorXd readings(const Rig& rig, const JointGeometry& g, double theta_deg, const Eigen::Vector3d& b1,
+// Both units' partner-magnet readings for the joint at `a` (a ball's unit
+// turned about its limb by `twist_deg` more than the geometry's), plus a
+// background per unit or the one field in S1 turned into S2 (the models'
+// predictions).
+Eigen::VectorXd readings(const Rig& rig, JointGeometry g, const Angles& a, double twist_deg, const Eigen::Vector3d& b1,
                          const Eigen::Vector3d& b2, bool shared) {
   const Joint& j = rig.joints[0];
   const Unit& u1 = *rig.find_unit(j.proximal);
   const Unit& u2 = *rig.find_unit(j.distal);
-  const Pose p = g.relative_pose({theta_deg, 0});
+  g.twist_deg += twist_deg;
+  const Pose p = g.relative_pose(a);
   Eigen::VectorXd b(3 * (u1.sensors_mm.size() + u2.sensors_mm.size()));
   size_t row = 0;
   for (const Unit* u : {&u1, &u2}) {
@@ -42,31 +45,36 @@ Eigen::VectorXd readings(const Rig& rig, const JointGeometry& g, double theta_de
   return b;
 }
 
-// σθ of the hinge from the Fisher information of those readings in θ and
-// the backgrounds, all by central differences; the noise as SPEC §1.
-double hinge_bound_by_differences(const Rig& rig, const JointGeometry& g, double theta_deg, bool shared) {
+// σθ and σφ of the joint from the Fisher information of those readings in
+// its rotations (a hinge's angle; a ball's θ, φ and its twist, which its
+// model of a centre alone leaves free) and the backgrounds, all by central
+// differences; the noise as SPEC §1.
+std::pair<double, double> bound_by_differences(const Rig& rig, const JointGeometry& g, const Angles& a, bool shared) {
   const Joint& j = rig.joints[0];
   const Unit& u1 = *rig.find_unit(j.proximal);
   const Unit& u2 = *rig.find_unit(j.distal);
   const SensorModel model;
-  const Eigen::Vector3d b1 = kEarthInS1, b2 = g.relative_pose({theta_deg, 0}).R.transpose() * kEarthInS1;
-  const int k = shared ? 4 : 7;
+  const Pose p = g.relative_pose(a);
+  const Eigen::Vector3d b1 = kEarthInS1, b2 = p.R.transpose() * kEarthInS1;
+  const int rotations = j.dof == 2 ? 3 : 1, k = rotations + (shared ? 3 : 6);
   const double h = 1e-4;  // degrees and µT
   auto at = [&](int col, double d) {
-    double th = theta_deg;
+    Angles x = a;
+    double twist = 0.0;
     Eigen::Vector3d x1 = b1, x2 = b2;
-    if (col == 0) th += d;
-    else if (col <= 3) x1[col - 1] += d;
-    else x2[col - 4] += d;
-    return readings(rig, g, th, x1, x2, shared);
+    if (col == 0) x.theta_deg += d;
+    else if (col == 1 && rotations == 3) x.phi_deg += d;
+    else if (col == 2 && rotations == 3) twist += d;
+    else if (col < rotations + 3) x1[col - rotations] += d;
+    else x2[col - rotations - 3] += d;
+    return readings(rig, g, x, twist, x1, x2, shared);
   };
-  const Eigen::VectorXd b0 = readings(rig, g, theta_deg, b1, b2, shared);
+  const Eigen::VectorXd b0 = readings(rig, g, a, 0.0, b1, b2, shared);
   Eigen::MatrixXd J(b0.size(), k);
   for (int c = 0; c < k; ++c) J.col(c) = (at(c, h) - at(c, -h)) / (2 * h);
-  J.col(0) *= rad2deg(1.0);  // per rad
+  J.leftCols(rotations) *= rad2deg(1.0);  // per rad
   Eigen::VectorXd w(b0.size());
   size_t row = 0;
-  const Pose p = g.relative_pose({theta_deg, 0});
   for (const Unit* u : {&u1, &u2}) {
     const bool prox = u == &u1;
     const Magnet& partner = prox ? u2.magnet : u1.magnet;
@@ -75,12 +83,12 @@ double hinge_bound_by_differences(const Rig& rig, const JointGeometry& g, double
                                     physics::MultipoleField::field(u->magnet.position_mm, u->magnet.moment(), s,
                                                                    u->magnet.octupole_mm2());
       const double sigma = model.sigma_uT(total.norm());
-      for (int a = 0; a < 3; ++a) w[row + a] = model.axis_clipped(total, a) ? 0.0 : 1.0 / (sigma * sigma);
+      for (int ax = 0; ax < 3; ++ax) w[row + ax] = model.axis_clipped(total, ax) ? 0.0 : 1.0 / (sigma * sigma);
       row += 3;
     }
   }
-  const Eigen::MatrixXd F = J.transpose() * w.asDiagonal() * J;
-  return rad2deg(std::sqrt(F.inverse()(0, 0)));
+  const Eigen::MatrixXd C = (J.transpose() * w.asDiagonal() * J).inverse();
+  return {rad2deg(std::sqrt(C(0, 0))), rotations == 3 ? rad2deg(std::sqrt(C(1, 1))) : 0.0};
 }
 
 TEST(Crlb, TheJointModelsBoundsFallBelowTheFreeOneAndMatchTheirOwnDerivation) {
@@ -103,8 +111,10 @@ TEST(Crlb, TheJointModelsBoundsFallBelowTheFreeOneAndMatchTheirOwnDerivation) {
     EXPECT_EQ(same.sigma_theta_deg, free.sigma_theta_deg);
     EXPECT_LT(joint.sigma_theta_deg, free.sigma_theta_deg) << theta;
     EXPECT_LT(field.sigma_theta_deg, joint.sigma_theta_deg) << theta;
-    EXPECT_NEAR(joint.sigma_theta_deg, hinge_bound_by_differences(rig, g, theta, false), 1e-3 * joint.sigma_theta_deg) << theta;
-    EXPECT_NEAR(field.sigma_theta_deg, hinge_bound_by_differences(rig, g, theta, true), 1e-3 * field.sigma_theta_deg) << theta;
+    EXPECT_NEAR(joint.sigma_theta_deg, bound_by_differences(rig, g, {theta, 0}, false).first,
+                1e-3 * joint.sigma_theta_deg) << theta;
+    EXPECT_NEAR(field.sigma_theta_deg, bound_by_differences(rig, g, {theta, 0}, true).first,
+                1e-3 * field.sigma_theta_deg) << theta;
     s2[0] += free.sigma_theta_deg * free.sigma_theta_deg;
     s2[1] += joint.sigma_theta_deg * joint.sigma_theta_deg;
     s2[2] += field.sigma_theta_deg * field.sigma_theta_deg;
@@ -129,6 +139,12 @@ TEST(Crlb, ABallJointsModelsLowerBothAngles) {
     EXPECT_LT(joint.sigma_phi_deg, free.sigma_phi_deg) << a.theta_deg;
     EXPECT_LE(field.sigma_theta_deg, joint.sigma_theta_deg) << a.theta_deg;
     EXPECT_LE(field.sigma_phi_deg, joint.sigma_phi_deg) << a.theta_deg;
+    // The ball's model is its centre: its twist is one more unknown.
+    for (const auto& [bound, shared] : {std::pair{joint, false}, std::pair{field, true}}) {
+      const auto [theta, phi] = bound_by_differences(rig, g, a, shared);
+      EXPECT_NEAR(bound.sigma_theta_deg, theta, 1e-3 * theta) << a.theta_deg << " " << shared;
+      EXPECT_NEAR(bound.sigma_phi_deg, phi, 1e-3 * phi) << a.theta_deg << " " << shared;
+    }
   }
 }
 
