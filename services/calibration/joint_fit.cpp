@@ -261,7 +261,7 @@ JointFit fit_joint_kinematics(const Joint& joint, const JointGeometry& nominal, 
                     who.c_str(), fit.range_deg, fit.second_range_deg, kMinBallSpread_deg);
       fail(source, 0, "--joint", buf);
     }
-    m.limb_axis_s2 = joint.limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ()).normalized();
+    m.limb_axis_s2 = joint.limb_axis();
     const BallSkinTurn b = fit_ball_skin_turn(poses, m, nominal_c1);
     fit.skin_turn = b.turn.norm();
     if (fit.skin_turn > 0.0) {

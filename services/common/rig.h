@@ -48,6 +48,8 @@ struct Joint {
   std::string distal;
   // Limb direction in the distal unit's frame; 2-DoF joints only.
   std::optional<Eigen::Vector3d> limb_axis_in_distal;
+  // It as a unit vector, z of S2 where the rig gives none.
+  Eigen::Vector3d limb_axis() const { return limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ()).normalized(); }
 };
 
 struct Rig {

@@ -367,7 +367,7 @@ SkinFit fit_skin(const Rig& rig, const calibration::Calibration& cal, const std:
     const auto model = without.joint_models.find(joint);
     if (method == tracking::Method::kJoint && model != without.joint_models.end() && model->second.skin_turn != 0.0) {
       JointKinematics k = model->second;
-      k.limb_axis_s2 = (c.mount_R->transpose() * jt->limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ())).normalized();
+      k.limb_axis_s2 = (c.mount_R->transpose() * jt->limb_axis()).normalized();
       without.joint_models[joint] = k;
       fit.model = k;
       held = track_holds(rig, without, recording, joint, h, method);

@@ -146,7 +146,9 @@ AngleBound joint_angle_crlb(const Unit& u1, const Unit& u2, const Joint& joint, 
   // model (calibrated), so the bound is the bone's angle's.
   const JointGeometry& g = *jt.geometry;
   const Pose off = g.relative_pose(jt.angles).inverse() * truth * g.skin_turn(jt.angles).inverse();
-  auto unit_pose = [&](const JointGeometry& at, const Angles& a) { return at.relative_pose(a) * off * at.skin_turn(a); };
+  auto unit_pose = [&](const JointGeometry& at, const Angles& a) {
+    return at.relative_pose(a) * off * at.skin_turn(a);
+  };
   constexpr double kStep = 1e-6;  // rad
   for (int a = 0; a < rotations; ++a) {
     JointGeometry gp = g, gm = g;

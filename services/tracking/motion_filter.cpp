@@ -153,6 +153,7 @@ double AngleTrack::follow_jump() {
   const int n = recent_count_;
   const int from = hold_ ? std::max(first, n - static_cast<int>(steps_.size())) : first;
   const int count = n - from;
+  if (count <= 0) return 0.0;
   std::array<Taken, kJumpWindow> again{};
   std::copy(recent_.begin() + from, recent_.begin() + n, again.begin());
   // A jump costs what its kJumpGated frames cost as outliers: without that

@@ -127,9 +127,9 @@ void add_calibrate_verb(CLI::App& app) {
                 fit.scale, fit.mount_R ? ", the unit's mounting from the zero hold" : "");
     if (fit.landmark_phi_deg) std::printf(", φ %+.3f° off at the landmark", fit.phi_zero_deg);
     if (model) {
-      const Eigen::Vector3d v = rig.find_joint(so->joint)->limb_axis_in_distal.value_or(Eigen::Vector3d::UnitZ());
+      const Eigen::Vector3d v = rig.find_joint(so->joint)->limb_axis();
       std::printf(", the skin turn's limb axis the bone's, %.2f° from the rig's",
-                  rad2deg(std::acos(std::clamp(model->limb_axis_s2.dot(v.normalized()), -1.0, 1.0))));
+                  rad2deg(std::acos(std::clamp(model->limb_axis_s2.dot(v), -1.0, 1.0))));
     }
     std::printf("\n");
   });

@@ -58,7 +58,8 @@ void add_crlb_verb(CLI::App& app) {
   cmd->add_option("--out", o->out, "Write the bound per frame: t_s,joint,sigma_theta_deg,sigma_phi_deg");
   cmd->add_option("--model", o->model,
                   "free: a free relative pose and a background per unit (the per-frame solve, default); "
-                  "joint: the joint's kinematics known; joint+field: also one uniform field for both units")
+                  "joint: the joint's kinematics known (a hinge's axis, a ball's centre: its twist stays unknown); "
+                  "joint+field: also one uniform field for both units")
       ->check(CLI::IsMember({"free", "joint", "joint+field"}));
   cli::add_smoothing_options(cmd, o->smoothing, true, false);
   cmd->add_option("--skip", o->skip_s,
