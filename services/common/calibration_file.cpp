@@ -122,8 +122,7 @@ void Calibration::check_against(const Rig& rig) const {
     // A ball joint's skin turn goes with its limb's elevation, about the
     // rig's limb axis as the unit's mounting turns it in S2.
     if (m.dof == 2 && m.skin_turn != 0.0 &&
-        !(m.limb_axis_s2.dot(j->limb_axis()) >
-          std::cos(deg2rad(kMaxLimbAxisOff_deg))))
+        !(m.limb_axis_s2.dot(j->limb_axis()) > std::cos(deg2rad(kMaxLimbAxisOff_deg))))
       fail(source, 0, "joints." + id + ".model.limb_axis_s2",
            "more than " + format_double(kMaxLimbAxisOff_deg) + "° from the rig's limb axis for joint '" + id + "'");
   }

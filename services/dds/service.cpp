@@ -46,8 +46,7 @@ void add_service_options(CLI::App& app, ServiceOptions& o) {
 }
 
 void set_scheduling(Scheduling s) {
-  sched_param p{};
-  p.sched_priority = 0;
+  const sched_param p{};  // priority 0, the only one these policies take
   if (::sched_setscheduler(0, s == Scheduling::kBatch ? SCHED_BATCH : SCHED_OTHER, &p) != 0)
     fail("", 0, "--sched", std::string("the kernel refused the policy: ") + std::strerror(errno));
 }

@@ -164,8 +164,9 @@ std::string summary_line(const std::string& verb, const PipelineCounts& c);
 // two held θ onto 0 and the landmark; for a 2-DoF joint the unit's mounting
 // from the zero hold instead of the bias, and with `landmark_phi_deg` φ's
 // offset at the landmark (calibration_file.h); for a ball joint whose model
-// holds a skin turn, the model with the bone's limb axis (SkinFit). Throws Error naming the
-// option when a window holds too few estimates or the holds are too close.
+// holds a skin turn, the model with the bone's limb axis (SkinFit). Throws
+// Error naming the option when a window holds too few estimates or the
+// holds are too close.
 struct SkinHolds {
   double zero_t0, zero_t1, landmark_t0, landmark_t1, landmark_deg;
   std::optional<double> landmark_phi_deg = std::nullopt;
