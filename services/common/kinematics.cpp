@@ -55,6 +55,29 @@ Eigen::Matrix<double, 3, 2> JointKinematics::across_limb() const {
   return a;
 }
 
+JointKinematics JointKinematics::moved(const Moves& x) const {
+  JointKinematics m = *this;
+  if (dof == 1) {
+    const Eigen::Vector3d a0 = axis_s1, b0 = zero_R.transpose() * a0;
+    const Eigen::Vector3d e1 = a0.unitOrthogonal(), e2 = a0.cross(e1);
+    const Eigen::Vector3d f1 = b0.unitOrthogonal(), f2 = b0.cross(f1);
+    m.axis_s1 = (a0 + x(0) * e1 + x(1) * e2).normalized();
+    const Eigen::Vector3d b = (b0 + x(2) * f1 + x(3) * f2).normalized();
+    m.zero_R = Eigen::Quaterniond::FromTwoVectors(zero_R * b, m.axis_s1).toRotationMatrix() * zero_R;
+    m.centre_s1_mm = centre_s1_mm + x(4) * e1 + x(5) * e2;
+    m.centre_s2_mm = centre_s2_mm + x(6) * f1 + x(7) * f2;
+    return m;
+  }
+  m.centre_s1_mm = centre_s1_mm + x.segment<3>(0);
+  m.centre_s2_mm = centre_s2_mm + x.segment<3>(3);
+  if (skin_turn != 0.0) {
+    const Eigen::Vector3d turn = skin_turn * skin_axis_s2 + across_limb() * x.segment<2>(6);
+    m.skin_turn = std::min(turn.norm(), kMaxSkinTurn);
+    if (m.skin_turn > 0.0) m.skin_axis_s2 = turn.normalized();
+  }
+  return m;
+}
+
 namespace {
 // S2 in S1 at rest (SPEC §2): facing each other D apart.
 Eigen::Matrix3d rest_rotation() { return rot_z(180.0); }

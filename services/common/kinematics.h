@@ -87,6 +87,19 @@ struct JointKinematics {
   // Ball: two unit directions across the limb axis, in S2: the skin turn's
   // two components.
   Eigen::Matrix<double, 3, 2> across_limb() const;
+
+  // The model moved by x, the parameters its refinements search
+  // (pipeline/joint_refinement.h, tracking/magnet_calibration.h). Hinge: the
+  // S1 axis tilted by x0, x1 across it; the S2 axis by x2, x3 (zero_R turned
+  // so that it still meets the S1 axis); the points on them moved across
+  // their axes by x4, x5 (S1) and x6, x7 (S2), mm. Ball: its centre moved by
+  // x0..x2 in S1 and x3..x5 in S2 (mm); its skin turn's vector by x6, x7
+  // across the limb (per radian).
+  using Moves = Eigen::Matrix<double, 8, 1>;
+  JointKinematics moved(const Moves& x) const;
+  // How many of those move the model: 8, or 6 for a ball joint that keeps
+  // no skin turn.
+  int moves() const { return dof == 2 && skin_turn == 0.0 ? 6 : 8; }
 };
 
 // A body: segments in a tree, linked by joints (each with its own pair of

@@ -8,6 +8,7 @@
 #include "common/results_csv.h"
 #include "pipeline/batch_tracking.h"
 #include "pipeline/joint_refinement.h"
+#include "tracking/constrained_residual.h"
 #include "tracking/evaluation.h"
 
 namespace magdot::pipeline {
@@ -453,25 +454,52 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
   p.track(recording, [](const Joint&, double, const tracking::JointEstimate&) {}, {});
   const JointGeometry nominal = default_geometry(rig).at(joint);
   out.kinematics = calibration::fit_joint_kinematics(*j, nominal, poses, recording);
+  const auto pr = free.background_reference(j->proximal), ds = free.background_reference(j->distal);
+  std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> reference;
+  if (pr && ds) reference = std::pair{*pr, *ds};
   // A ball joint's centre alone fits its poses within 0.1-0.2 mm, and on the
   // readings it moves to take up the magnets' errors instead (the shoulder's
   // φ with the rig's magnets 1.02 -> 1.40°); its skin turn, which the poses
   // show only through the centre's small motion in S2, is refined with it.
+  const Rig with = free.with_magnets(rig);
   if (j->dof == 1 || out.kinematics.model.skin_turn != 0.0) {
-    const auto pr = free.background_reference(j->proximal), ds = free.background_reference(j->distal);
-    std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> reference;
-    if (pr && ds) reference = std::pair{*pr, *ds};
-    const JointRefinement r = refine_joint(free.with_magnets(rig), *j, out.kinematics.model, readings, reference);
+    const JointRefinement r = refine_joint(with, *j, out.kinematics.model, readings, reference);
     out.kinematics.model = r.model;
     out.kinematics.refined_chi2 = std::pair{r.chi2_before, r.chi2_after};
     calibration::place_against_nominal(out.kinematics, nominal);
+  }
+  // A hinge's magnets and kinematics are then fitted together
+  // (tracking/magnet_calibration.h: the joint bundle). A ball joint's are
+  // not: its three rotations a frame leave the magnets' errors and its
+  // centres' and turn's closer to one another, and on
+  // shoulder_random_real_skin (five seeds) the smoother's worse angle was
+  // worse in four with the bundle than without (docs/calibration.md).
+  if (magnets && j->dof == 1) {
+    // Every frame's constrained solve is the bundle's start.
+    tracking::JointTracker tracker(with, *j, tracking::Method::kJoint);
+    if (reference) tracker.set_background_reference(reference->first, reference->second);
+    tracker.set_kinematics(out.kinematics.model);
+    const int params = tracking::constrained_parameters(out.kinematics.model) + (reference ? 3 : 6);
+    std::vector<tracking::PairedFrame> pairs;
+    for (const auto& [a, b] : readings)
+      if (const auto e = tracker.update(a, b))
+        pairs.push_back({a, b, e->s2_in_s1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), e->chi2_per_dof,
+                         tracking::active_axes(a) + tracking::active_axes(b) - params});
+    const tracking::JointBundle bundle = tracking::fit_joint_bundle(
+        *rig.find_unit(j->proximal), *rig.find_unit(j->distal), with.find_unit(j->proximal)->magnet,
+        with.find_unit(j->distal)->magnet, out.kinematics.model, pairs, reference, tracking::LocalizerOptions{}.field);
+    out.joint_magnets = bundle.magnets;
+    out.kinematics.model = bundle.model;
+    calibration::place_against_nominal(out.kinematics, nominal);
+    apply_magnets(*j, bundle.magnets, free);
+    free.check_against(rig);
   }
   return out;
 }
 
 void apply(const Joint& joint, const JointCalibration& jc, calibration::Calibration& cal) {
   cal.joint_models[joint.id] = jc.kinematics.model;
-  if (jc.magnets) apply_magnets(joint, *jc.magnets, cal);
+  if (const auto& m = jc.joint_magnets ? jc.joint_magnets : jc.magnets) apply_magnets(joint, *m, cal);
 }
 
 std::string format_counts(const PipelineCounts& c) {

@@ -186,12 +186,15 @@ SkinFit fit_skin(const Rig& rig, const calibration::Calibration& cal, const std:
 // `cal` left out). With `magnets`, both units' magnets are fitted first to
 // the unflagged pairs (tracking/magnet_calibration.h) and the joint tracked
 // again with them. Its kinematics are fitted to the unflagged frames' poses
-// (calibration/joint_fit.h). Throws Error naming the option when the motion
-// does not excite the model, or the unit when a fitted magnet is not the
-// rig's.
+// (calibration/joint_fit.h) and refined on their readings
+// (joint_refinement.h); a hinge's are then fitted with its magnets together
+// (the joint bundle, tracking/magnet_calibration.h). Throws Error naming the
+// option when the motion does not excite the model, or the unit when a
+// fitted magnet is not the rig's.
 struct JointCalibration {
   calibration::JointFit kinematics;
-  std::optional<tracking::MagnetFit> magnets;
+  std::optional<tracking::MagnetFit> magnets;        // the free bundle's (magnet_calibration.h)
+  std::optional<tracking::MagnetFit> joint_magnets;  // a hinge's joint bundle's after it: then those kept
 };
 JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
                            const std::string& joint, double t0, double t1, bool magnets = false);

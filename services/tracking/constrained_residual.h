@@ -69,6 +69,18 @@ inline Pose constrained_pose(const JointKinematics& k, const Eigen::Matrix3d& R0
   return p;
 }
 
+// The model's parameters nearest `pose` (constrained_pose's start): a
+// hinge's angle about its axis from the model's zero in q[0], R0 the
+// identity; a ball joint's q = 0 under R0 = the bone's rotation.
+inline void constrained_start(const JointKinematics& k, const Pose& pose, double* q, Eigen::Matrix3d& R0) {
+  q[0] = q[1] = q[2] = 0.0;
+  R0.setIdentity();
+  if (k.dof == 1)
+    q[0] = rot_log(pose.R * k.zero_R.transpose()).dot(k.axis_s1) / (1.0 + k.skin_turn);
+  else
+    R0 = k.ball_bone(pose.R);
+}
+
 // The rotation whose SPEC §2 angles are the joint's at `q`: a hinge's
 // bone arc (its skin turn left out), a ball joint's bone rotation.
 inline Eigen::Matrix3d joint_rotation(const JointKinematics& k, const Eigen::Matrix3d& R0, const double* q) {

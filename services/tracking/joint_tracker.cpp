@@ -302,14 +302,9 @@ std::optional<JointTracker::ConstrainedSolve> JointTracker::solve_constrained(co
   const JointKinematics& k = *kinematics_;
   const int n = constrained_parameters(k);
   const bool shared = reference_.has_value();
-  // The start: a hinge's angle about its axis from the model's zero, or a
-  // ball joint's bone rotation under the start's.
-  double q[3] = {0, 0, 0};
-  Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
-  if (n == 1)
-    q[0] = rot_log(start.R * k.zero_R.transpose()).dot(k.axis_s1) / (1.0 + k.skin_turn);
-  else
-    R0 = k.ball_bone(start.R);
+  double q[3];
+  Eigen::Matrix3d R0;
+  constrained_start(k, start, q, R0);
   Eigen::Vector3d f1 = g1_0, f2 = g2_0;
   if (shared) f1 = g1_0 + reference_->first;  // E: the field in S1
   double x1[3] = {f1.x(), f1.y(), f1.z()}, x2[3] = {f2.x(), f2.y(), f2.z()};

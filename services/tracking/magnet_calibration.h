@@ -10,9 +10,12 @@
 // rig's by their tolerances (kMagnet*Sigma*, common/rig.h), finds the most
 // probable ones.
 #include <Eigen/Core>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "common/geometry.h"
+#include "common/kinematics.h"
 #include "common/rig.h"
 #include "tracking/localizer.h"
 #include "tracking/weighted_reading.h"
@@ -41,5 +44,26 @@ constexpr size_t kMaxMagnetFrames = 300;
 
 MagnetFit fit_magnets(const Unit& proximal, const Unit& distal, const std::vector<PairedFrame>& frames,
                       FieldModel field);
+
+// The joint bundle: both magnets and the joint's kinematics `k` together,
+// every frame's pose on the kinematics (its 1 or 3 rotations and the field,
+// the shared one where `reference` holds the units' bias backgrounds). The
+// free bundle above lets each frame's pose take up part of a magnet's error
+// (six pose parameters a frame where the joint has one to three), and the
+// kinematics fitted after it take up what is left (the magnets and the
+// model's centres and turn are not independent on the readings): fitted in
+// turn they wander along that dependence. `proximal`, `distal`: the magnets
+// to start from (the free bundle's); the units' magnets are the rig's, to
+// which the tolerances hold them. Each frame's `start` is its constrained
+// solve's pose, `chi2_per_dof` and `dof` its χ² there: chi2_per_dof_rig of
+// the result is theirs.
+struct JointBundle {
+  MagnetFit magnets;
+  JointKinematics model;
+};
+JointBundle fit_joint_bundle(const Unit& u1, const Unit& u2, const Magnet& proximal, const Magnet& distal,
+                             const JointKinematics& k, const std::vector<PairedFrame>& frames,
+                             const std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& reference,
+                             FieldModel field);
 
 }  // namespace magdot::tracking

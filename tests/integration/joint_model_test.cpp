@@ -211,6 +211,9 @@ TEST(JointModel, FittedMagnetsTakeRealMagnetsBeyondTheFreeBound) {
     std::printf("%s", cal.out.c_str());
     if (fit) {
       EXPECT_NE(cal.out.find("magnet of knee_p:"), std::string::npos) << cal.out;
+      // A hinge's magnets and kinematics are fitted together after the free bundle.
+      EXPECT_NE(cal.out.find("magnets and kinematics fitted together on the joint's model"), std::string::npos)
+          << cal.out;
       EXPECT_NE(test::read_file(c.cal).find("position_mm"), std::string::npos) << test::read_file(c.cal);
     }
     for (const char* smooth : {"none", "causal", "full"}) runs[fit ? "fit" : "rig"][smooth] = replay(c, "joint", smooth);
@@ -306,6 +309,8 @@ TEST(JointModel, ABallJointsSkinTurnAndMountingComeOffItsAngles) {
                                        s.cal});
   ASSERT_EQ(joint.exit_code, 0) << joint.err;
   std::printf("%s", joint.out.c_str());
+  // A ball joint's magnets stay the free bundle's (docs/calibration.md).
+  EXPECT_EQ(joint.out.find("fitted together"), std::string::npos) << joint.out;
   const JointKinematics model = calibration::load_calibration(s.cal).joint_models.at("shoulder");
   EXPECT_NEAR(model.skin_turn, 0.1, 0.02);
   EXPECT_LT(rad2deg(std::acos(std::min(1.0, model.skin_axis_s2.x()))), 15.0) << model.skin_axis_s2.transpose();

@@ -153,7 +153,8 @@ void add_calibrate_verb(CLI::App& app) {
   jc->add_option("--to", jo->to, "End of the motion in the recording (s; default its end)");
   jc->add_flag("--fit-magnets", jo->fit_magnets,
                "Also fit both units' magnets (moment, direction and centre, within their tolerances) to the "
-               "motion first: for real magnets, off the rig's (see docs/calibration.md)");
+               "motion: first on its free poses, and a hinge's again together with its kinematics; for real "
+               "magnets, off the rig's (see docs/calibration.md)");
   jc->add_option("--out", jo->out, "Calibration file to write")->required();
   jc->callback([jo] {
     const Rig rig = load_rig(jo->rig);
@@ -165,8 +166,9 @@ void add_calibrate_verb(CLI::App& app) {
     c.source = jo->out;
     calibration::save_calibration(c, jo->out);
     if (fit.magnets) {
-      for (const Magnet* m : {&fit.magnets->proximal, &fit.magnets->distal}) {
-        const Unit& u = *rig.find_unit(m == &fit.magnets->proximal ? joint.proximal : joint.distal);
+      const tracking::MagnetFit& kept = fit.joint_magnets ? *fit.joint_magnets : *fit.magnets;
+      for (const Magnet* m : {&kept.proximal, &kept.distal}) {
+        const Unit& u = *rig.find_unit(m == &kept.proximal ? joint.proximal : joint.distal);
         std::printf("%s: magnet of %s: %.5f A·m² (%+.2f %% of the rig's), %.2f° off its direction, centre %.3f mm "
                     "from the rig's\n",
                     jo->out.c_str(), u.id.c_str(), m->moment_Am2, 100.0 * (m->moment_Am2 / u.magnet.moment_Am2 - 1.0),
@@ -175,6 +177,11 @@ void add_calibrate_verb(CLI::App& app) {
       }
       std::printf("%s: magnets fitted to %ld frames: chi2/dof %.3f with the rig's, %.3f with the fitted\n",
                   jo->out.c_str(), fit.magnets->frames, fit.magnets->chi2_per_dof_rig, fit.magnets->chi2_per_dof_fitted);
+      if (fit.joint_magnets)
+        std::printf("%s: magnets and kinematics fitted together on the joint's model to %ld frames: chi2/dof %.3f "
+                    "before, %.3f after\n",
+                    jo->out.c_str(), fit.joint_magnets->frames, fit.joint_magnets->chi2_per_dof_rig,
+                    fit.joint_magnets->chi2_per_dof_fitted);
     }
     std::printf("%s: %s\n", jo->out.c_str(), calibration::describe(joint, fit.kinematics).c_str());
     // The skin's zero and scale belong to the angle that measured its holds,
