@@ -27,7 +27,7 @@ endfunction()
 
 magdot_test(common_test
   SOURCES common/rig_test.cpp common/csv_test.cpp common/atomic_file_test.cpp common/recording_test.cpp
-          common/kinematics_test.cpp
+          common/kinematics_test.cpp common/geometry_test.cpp
   LIBS magdot_common)
 magdot_test(idl_test SOURCES idl/idl_roundtrip_test.cpp LIBS magdot_idl)
 magdot_test(cli_test SOURCES integration/cli_test.cpp LIBS magdot_common LABELS integration)

@@ -287,7 +287,7 @@ void place_against_nominal(JointFit& fit, const JointGeometry& nominal) {
   const JointKinematics& m = fit.model;
   const Eigen::Vector3d d = nominal.centre() - m.centre_s1_mm;
   if (m.dof == 1) {
-    fit.axis_off_deg = rad2deg(std::acos(std::clamp(m.axis_s1.z(), -1.0, 1.0)));
+    fit.axis_off_deg = angle_between_deg(m.axis_s1, Eigen::Vector3d::UnitZ());
     fit.centre_off_mm = (d - d.dot(m.axis_s1) * m.axis_s1).norm();
   } else {
     fit.centre_off_mm = d.norm();

@@ -97,7 +97,7 @@ void Calibration::check_against(const Rig& rig) const {
     if (!u.magnet_moment_Am2) continue;
     const Magnet& nominal = rig.find_unit(id)->magnet;
     const double ratio = u.magnet_moment_Am2->norm() / nominal.moment_Am2;
-    const double off_deg = rad2deg(std::acos(std::clamp(u.magnet_moment_Am2->normalized().dot(nominal.moment_dir), -1.0, 1.0)));
+    const double off_deg = angle_between_deg(*u.magnet_moment_Am2, nominal.moment_dir);
     if (!(ratio > 1.0 - kMaxMagnetMomentOff && ratio < 1.0 + kMaxMagnetMomentOff) || !(off_deg < kMaxMagnetTilt_deg))
       fail(source, 0, "units." + id + ".magnet",
            "the fitted magnet is " + format_double(100 * (ratio - 1)) + " % and " + format_double(off_deg) +

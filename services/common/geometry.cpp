@@ -41,6 +41,14 @@ Eigen::Vector3d rot_log(const Eigen::Matrix3d& R) {
   return aa.angle() * aa.axis();
 }
 
+double angle_between_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return rad2deg(std::atan2(a.cross(b).norm(), a.dot(b)));
+}
+
+double rotation_between_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return rad2deg(rot_log(a.transpose() * b).norm());
+}
+
 Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& Rs) {
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
   for (const auto& R : Rs) sum += R;

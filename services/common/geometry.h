@@ -26,6 +26,11 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v);
 Eigen::Vector3d rot_log(const Eigen::Matrix3d& R);
 // The rotation nearest the mean of `Rs` (the chordal mean).
 Eigen::Matrix3d mean_rotation(const std::vector<Eigen::Matrix3d>& Rs);
+// The angle between two directions, in degrees; neither need be a unit
+// vector. As atan2 of the sine and cosine it stays exact near 0° and 180°.
+double angle_between_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+// The angle of the rotation that takes `a` to `b` (|rot_log(aᵀ b)|), in degrees.
+double rotation_between_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 
 // A rigid transform: v(parent) = R · v(child) + t, t in mm.
 struct Pose {

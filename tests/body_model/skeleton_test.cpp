@@ -6,6 +6,7 @@
 
 #include "body_model/skeleton.h"
 #include "common/error.h"
+#include "common/geometry.h"
 #include "support/test_support.h"
 
 namespace magdot::body_model {
@@ -22,10 +23,6 @@ std::map<std::string, Pose> by_id(const Skeleton& s) {
   return m;
 }
 
-double angle_deg(const Eigen::Matrix3d& R) {
-  return Eigen::AngleAxisd(R).angle() * 180.0 / M_PI;
-}
-
 TEST(Skeleton, ZeroAnglesGiveTheRestPose) {
   const Skeleton s(body_rig());
   const auto p = by_id(s);
@@ -33,7 +30,7 @@ TEST(Skeleton, ZeroAnglesGiveTheRestPose) {
   EXPECT_TRUE(p.at("pelvis").t.isZero());
   // forearm_l rests 300 mm below upper_arm_l, unturned.
   EXPECT_NEAR((p.at("forearm_l").t - p.at("upper_arm_l").t - Eigen::Vector3d(0, 0, -300)).norm(), 0, 1e-9);
-  EXPECT_NEAR(angle_deg(p.at("upper_arm_l").R.transpose() * p.at("forearm_l").R), 0, 1e-9);
+  EXPECT_NEAR(rotation_between_deg(p.at("upper_arm_l").R, p.at("forearm_l").R), 0, 1e-9);
 }
 
 TEST(Skeleton, TheElbowTurnsTheForearmByItsAngleAndKeepsTheBones) {
@@ -45,7 +42,7 @@ TEST(Skeleton, TheElbowTurnsTheForearmByItsAngleAndKeepsTheBones) {
     r.angles.theta_deg = theta;
     s.update("elbow_l", r);
     const auto p = by_id(s);
-    EXPECT_NEAR(angle_deg(p.at("upper_arm_l").R.transpose() * p.at("forearm_l").R), theta, 1e-6) << theta;
+    EXPECT_NEAR(rotation_between_deg(p.at("upper_arm_l").R, p.at("forearm_l").R), theta, 1e-6) << theta;
     // Rigid bones: the hand stays 260 mm from the forearm's origin, and the
     // upper arm does not move.
     EXPECT_NEAR((p.at("hand_l").t - p.at("forearm_l").t).norm(), 260.0, 1e-6);
@@ -76,7 +73,7 @@ TEST(Skeleton, AtAGivenTimeEachJointShowsItsNearestReading) {
   const auto p = s.segments_at(1.0);
   const auto& arm = *std::find_if(p.begin(), p.end(), [](const SegmentPose& x) { return x.segment == "forearm_l"; });
   const auto& upper = *std::find_if(p.begin(), p.end(), [](const SegmentPose& x) { return x.segment == "upper_arm_l"; });
-  EXPECT_NEAR(angle_deg(upper.world.R.transpose() * arm.world.R), 10.0, 1e-6);
+  EXPECT_NEAR(rotation_between_deg(upper.world.R, arm.world.R), 10.0, 1e-6);
 }
 
 TEST(Skeleton, ABallJointTurnsTheLimbByTheta) {
@@ -85,7 +82,7 @@ TEST(Skeleton, ABallJointTurnsTheLimbByTheta) {
   r.angles = {40.0, 0.0};
   s.update("shoulder_l", r);
   const auto p = by_id(s);
-  EXPECT_NEAR(angle_deg(p.at("torso").R.transpose() * p.at("upper_arm_l").R), 40.0, 1e-6);
+  EXPECT_NEAR(rotation_between_deg(p.at("torso").R, p.at("upper_arm_l").R), 40.0, 1e-6);
 }
 
 TEST(Skeleton, RefusesUnknownJointsAndNonFiniteAngles) {

@@ -70,7 +70,7 @@ TEST(JointFit, FindsAHingesAxisAndAPointOnItWithinTheirSigma) {
   const JointFit fit = fit_joint_kinematics(joint(1), nominal, poses_of(truth, angles, 3), "motion.csv");
   const JointKinematics& m = fit.model;
   std::printf("%s\n", describe(joint(1), fit).c_str());
-  const double axis_err_deg = rad2deg(std::acos(std::min(1.0, m.axis_s1.dot(truth.axis_s1))));
+  const double axis_err_deg = angle_between_deg(m.axis_s1, truth.axis_s1);
   EXPECT_LT(axis_err_deg, 4.0 * m.sigma_axis_deg);
   EXPECT_LT(m.sigma_axis_deg, 0.1);
   // The fitted line through the truth's: its point off the true axis.
@@ -83,7 +83,7 @@ TEST(JointFit, FindsAHingesAxisAndAPointOnItWithinTheirSigma) {
     EXPECT_NEAR(hinge_angle_deg(fitted.R), hinge_angle_deg(real.R), 0.2) << a;
   }
   EXPECT_NEAR(fit.range_deg, 120.0, 2.0);
-  EXPECT_NEAR(fit.axis_off_deg, rad2deg(std::acos(truth.axis_s1.z())), 0.3);
+  EXPECT_NEAR(fit.axis_off_deg, angle_between_deg(truth.axis_s1, Eigen::Vector3d::UnitZ()), 0.3);
   EXPECT_LT(m.rms_mm, 0.5);  // the poses' noise: 0.15 mm per axis, 0.004 rad at some 30 mm
   // A unit that turns with its bone keeps no skin turn.
   EXPECT_GT(fit.sigma_skin_turn, 0.0);
@@ -148,7 +148,7 @@ TEST(JointFit, FindsABallJointsSkinTurnAcrossItsLimb) {
   const JointKinematics& m = fit.model;
   EXPECT_LT(m.sigma_skin_turn, 0.01);
   EXPECT_NEAR(m.skin_turn, truth.skin_turn, 4.0 * m.sigma_skin_turn);
-  EXPECT_LT(rad2deg(std::acos(std::min(1.0, m.skin_axis_s2.dot(truth.skin_axis_s2)))), 10.0);
+  EXPECT_LT(angle_between_deg(m.skin_axis_s2, truth.skin_axis_s2), 10.0);
   EXPECT_LT(m.rms_mm, 0.5);
   EXPECT_NE(describe(joint(2), fit).find("per turn of θ about"), std::string::npos);
   for (const Eigen::Vector3d& a : {Eigen::Vector3d(0.4, 0.2, 0.0), Eigen::Vector3d(1.0, -0.3, 0.1)}) {

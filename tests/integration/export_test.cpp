@@ -92,10 +92,6 @@ const std::vector<std::string> kBodyColumns = {
     "arm_flex_r",    "arm_add_r",   "arm_rot_r",     "elbow_flex_r",   "wrist_flex_r",  "wrist_dev_r",
     "wrist_rot_r",   "hip_flexion_r", "hip_adduction_r", "hip_rotation_r", "knee_angle_r"};
 
-double rotation_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return rad2deg(Eigen::AngleAxisd(a.transpose() * b).angle());
-}
-
 TEST(Export, ARecordedSkeletonAsBvhAndMotGivesItsRotations) {
   const DemoRun demo = live_body_demo("export_body", 90 + ::getpid() % 30, {{"MAGDOT_SPEED", "0"}});
   ASSERT_EQ(demo.run.exit_code, 0) << demo.run.out << demo.run.err;
@@ -151,11 +147,11 @@ TEST(Export, ARecordedSkeletonAsBvhAndMotGivesItsRotations) {
                                           sign * row[m.column(b.prefix[1] + "_" + side)],
                                           sign * row[m.column(b.prefix[2] + "_" + side)]);
       const Eigen::Matrix3d local = seg.at(b.parent).R.transpose() * seg.at(b.child).R;
-      worst_ball = std::max(worst_ball, rotation_deg(got_os, to_os * local * to_os.transpose()));
+      worst_ball = std::max(worst_ball, rotation_between_deg(got_os, to_os * local * to_os.transpose()));
     }
     for (const auto& [col, pc] : hinges) {
       const Eigen::Matrix3d local = seg.at(pc.first).R.transpose() * seg.at(pc.second).R;
-      worst_hinge = std::max(worst_hinge, rotation_deg(rot_y(row[m.column(col)]), local));
+      worst_hinge = std::max(worst_hinge, rotation_between_deg(rot_y(row[m.column(col)]), local));
     }
   }
   std::printf("mot: %zu rows; worst 2-DoF rotation %.2g deg, hinge %.2g deg, time %.2g s\n", m.rows.size(), worst_ball,

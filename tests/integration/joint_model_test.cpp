@@ -313,7 +313,7 @@ TEST(JointModel, ABallJointsSkinTurnAndMountingComeOffItsAngles) {
   EXPECT_EQ(joint.out.find("fitted together"), std::string::npos) << joint.out;
   const JointKinematics model = calibration::load_calibration(s.cal).joint_models.at("shoulder");
   EXPECT_NEAR(model.skin_turn, 0.1, 0.02);
-  EXPECT_LT(rad2deg(std::acos(std::min(1.0, model.skin_axis_s2.x()))), 15.0) << model.skin_axis_s2.transpose();
+  EXPECT_LT(angle_between_deg(model.skin_axis_s2, Eigen::Vector3d::UnitX()), 15.0) << model.skin_axis_s2.transpose();
   const std::string cal = s.dir + "/skin.yaml";
   const auto skin = test::run_magdot({"calibrate", "skin", "--rig", s.rig, "--cal", s.cal, "--input", s.session,
                                       "--joint", "shoulder", "--zero", "1:5", "--landmark", "9:13:90:0", "--out", cal});
@@ -327,8 +327,8 @@ TEST(JointModel, ABallJointsSkinTurnAndMountingComeOffItsAngles) {
   const calibration::Calibration fitted = calibration::load_calibration(cal);
   const Eigen::Vector3d limb = fitted.joint_models.at("shoulder").limb_axis_s2;
   const Eigen::Vector3d mounted = fitted.joints.at("shoulder").mount_R->transpose() * Eigen::Vector3d::UnitZ();
-  EXPECT_LT(rad2deg(std::acos(std::min(1.0, limb.dot(mounted)))), 0.2) << limb.transpose();
-  EXPECT_GT(rad2deg(std::acos(std::min(1.0, limb.z()))), 0.2) << limb.transpose();
+  EXPECT_LT(angle_between_deg(limb, mounted), 0.2) << limb.transpose();
+  EXPECT_GT(angle_between_deg(limb, Eigen::Vector3d::UnitZ()), 0.2) << limb.transpose();
   const std::string out = s.dir + "/full.csv";
   const auto r = test::run_magdot({"replay", "--rig", s.rig, "--cal", cal, "--input", s.session, "--model", "joint",
                                    "--smooth", "full", "--out", out});

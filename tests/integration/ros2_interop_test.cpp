@@ -49,10 +49,6 @@ Stamped skeleton_poses(const std::string& path) {
   return s;
 }
 
-double rotation_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return rad2deg(Eigen::AngleAxisd(a.transpose() * b).angle());
-}
-
 // Worst position (mm) and rotation (°) difference of `got` from `want`, over
 // the segments of `want`.
 std::pair<double, double> worst(const std::map<std::string, Pose>& got, const std::map<std::string, Pose>& want) {
@@ -61,7 +57,7 @@ std::pair<double, double> worst(const std::map<std::string, Pose>& got, const st
     auto it = got.find(seg);
     if (it == got.end()) return {INFINITY, INFINITY};
     mm = std::max(mm, (it->second.t - p.t).norm());
-    deg = std::max(deg, rotation_deg(it->second.R, p.R));
+    deg = std::max(deg, rotation_between_deg(it->second.R, p.R));
   }
   return {mm, deg};
 }

@@ -80,8 +80,6 @@ LocalizerOptions tight(FrameSolver solver) {
   return o;
 }
 
-double rotation_between_rad(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) { return rot_log(a.transpose() * b).norm(); }
-
 // How far the two solvers' estimates may lie apart: 1e-9 (mm, rad, Am²) on
 // exact readings, where the minimum is sharp. With noise, either stops
 // where a step's fall of the cost is lost in the rounding of the cost
@@ -100,7 +98,7 @@ TEST(LevenbergMarquardt, TheJointSolveReachesCeresEstimatesFrameAfterFrame) {
       const auto a = fixed.update(f.proximal, f.distal);
       const auto b = ceres.update(f.proximal, f.distal);
       ASSERT_TRUE(a && b);
-      worst_rad = std::max(worst_rad, rotation_between_rad(a->s2_in_s1.R, b->s2_in_s1.R));
+      worst_rad = std::max(worst_rad, deg2rad(rotation_between_deg(a->s2_in_s1.R, b->s2_in_s1.R)));
       worst_mm = std::max(worst_mm, (a->s2_in_s1.t - b->s2_in_s1.t).norm());
       worst_sigma = std::max(worst_sigma, std::abs(a->sigma.sigma_theta_deg / b->sigma.sigma_theta_deg - 1.0));
       worst_chi2 = std::max(worst_chi2, std::abs(a->chi2_per_dof - b->chi2_per_dof));
@@ -213,7 +211,7 @@ TEST(LevenbergMarquardt, TheConstrainedSolveReachesCeresEstimatesFrameAfterFrame
           ASSERT_TRUE(a && b) << what;
           EXPECT_EQ(a->quality, b->quality) << what;
           if (compared > 0) restarted += (a->quality & kQualityRestarted) != 0;  // the first frame starts afresh
-          worst_rad = std::max(worst_rad, rotation_between_rad(a->s2_in_s1.R, b->s2_in_s1.R));
+          worst_rad = std::max(worst_rad, deg2rad(rotation_between_deg(a->s2_in_s1.R, b->s2_in_s1.R)));
           worst_mm = std::max(worst_mm, (a->s2_in_s1.t - b->s2_in_s1.t).norm());
           worst_sigma = std::max(worst_sigma, std::abs(a->sigma.sigma_theta_deg / b->sigma.sigma_theta_deg - 1.0));
           worst_chi2 = std::max(worst_chi2, std::abs(a->chi2_per_dof - b->chi2_per_dof));

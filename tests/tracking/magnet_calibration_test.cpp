@@ -122,7 +122,7 @@ TEST(MagnetCalibration, RecoversBothMagnetsFromAHingesMotion) {
     // The size is the weaker: scaling both moments with the units' distance
     // changes the fields only through their shape across the array.
     EXPECT_NEAR(got.moment_Am2 / truth.moment_Am2, 1.0, 0.015);
-    EXPECT_LT(rad2deg(std::acos(std::min(1.0, got.moment_dir.dot(truth.moment_dir)))), 0.2);
+    EXPECT_LT(angle_between_deg(got.moment_dir, truth.moment_dir), 0.2);
     // A centre is seen only through the field's shape across the array, so
     // the fit moves it part of the way from the rig's towards the truth
     // across the hinge's axis (z of both units here); along it the motion
@@ -159,11 +159,11 @@ TEST(MagnetCalibration, TheJointBundleTakesAHingesMagnetsAndKinematicsTogether) 
       fit_joint_bundle(u1, u2, u1.magnet, u2.magnet, start, h.frames, std::nullopt, FieldModel::kDipole);
   for (const auto& [got, real] : {std::pair{b.magnets.proximal, h.m1}, std::pair{b.magnets.distal, h.m2}}) {
     EXPECT_NEAR(got.moment_Am2 / real.moment_Am2, 1.0, 0.015);
-    EXPECT_LT(rad2deg(std::acos(std::min(1.0, got.moment_dir.dot(real.moment_dir)))), 0.2);
+    EXPECT_LT(angle_between_deg(got.moment_dir, real.moment_dir), 0.2);
   }
-  const double axis_s1 = rad2deg(std::acos(std::min(1.0, b.model.axis_s1.dot(truth.axis_s1))));
+  const double axis_s1 = angle_between_deg(b.model.axis_s1, truth.axis_s1);
   const Eigen::Vector3d axis_s2 = b.model.zero_R.transpose() * b.model.axis_s1;
-  const double axis_s2_off = rad2deg(std::acos(std::min(1.0, axis_s2.dot(Eigen::Vector3d::UnitZ()))));
+  const double axis_s2_off = angle_between_deg(axis_s2, Eigen::Vector3d::UnitZ());
   std::printf("axis %.3f° / %.3f° off (start 0.52° / 0.40°), chi2/dof %.3f\n", axis_s1, axis_s2_off,
               b.magnets.chi2_per_dof_fitted);
   EXPECT_LT(axis_s1, 0.1);

@@ -129,7 +129,7 @@ void add_calibrate_verb(CLI::App& app) {
     if (model) {
       const Eigen::Vector3d v = rig.find_joint(so->joint)->limb_axis();
       std::printf(", the skin turn's limb axis the bone's, %.2f° from the rig's",
-                  rad2deg(std::acos(std::clamp(model->limb_axis_s2.dot(v), -1.0, 1.0))));
+                  angle_between_deg(model->limb_axis_s2, v));
     }
     std::printf("\n");
   });
@@ -172,7 +172,7 @@ void add_calibrate_verb(CLI::App& app) {
         std::printf("%s: magnet of %s: %.5f A·m² (%+.2f %% of the rig's), %.2f° off its direction, centre %.3f mm "
                     "from the rig's\n",
                     jo->out.c_str(), u.id.c_str(), m->moment_Am2, 100.0 * (m->moment_Am2 / u.magnet.moment_Am2 - 1.0),
-                    rad2deg(std::acos(std::clamp(m->moment_dir.dot(u.magnet.moment_dir), -1.0, 1.0))),
+                    angle_between_deg(m->moment_dir, u.magnet.moment_dir),
                     (m->position_mm - u.magnet.position_mm).norm());
       }
       std::printf("%s: magnets fitted to %ld frames: chi2/dof %.3f with the rig's, %.3f with the fitted\n",

@@ -88,7 +88,7 @@ void add_place_verb(CLI::App& app) {
     tracking::Placement given{base.D_mm, base.h_mm};
     if (j->dof == 2) {
       const Eigen::Vector3d v0 = rot_z(180.0) * base.limb_axis;
-      given.theta0_deg = rad2deg(std::acos(std::clamp(v0.z(), -1.0, 1.0)));
+      given.theta0_deg = angle_between_deg(v0, Eigen::Vector3d::UnitZ());
       given.phi0_deg = rad2deg(std::atan2(v0.y(), v0.x()));
     }
     const auto now = tracking::placement_bound(u1, u2, *j, base, given, motion, model);
