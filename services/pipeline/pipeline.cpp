@@ -485,6 +485,7 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
       if (const auto e = tracker.update(a, b))
         pairs.push_back({a, b, e->s2_in_s1, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), e->chi2_per_dof,
                          tracking::active_axes(a) + tracking::active_axes(b) - params});
+    calibration::check_joint_frames(*j, pairs.size(), recording);
     const tracking::JointBundle bundle = tracking::fit_joint_bundle(
         *rig.find_unit(j->proximal), *rig.find_unit(j->distal), with.find_unit(j->proximal)->magnet,
         with.find_unit(j->distal)->magnet, out.kinematics.model, pairs, reference, tracking::LocalizerOptions{}.field);

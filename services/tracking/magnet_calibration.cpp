@@ -6,6 +6,7 @@
 #include <array>
 #include <tuple>
 
+#include "common/error.h"
 #include "tracking/joint_bundle_residual.h"
 #include "tracking/magnet_bundle_residual.h"
 
@@ -42,7 +43,8 @@ double chi2_per_dof_of(const std::vector<const PairedFrame*>& frames) {
 }
 
 // Each frame's parameters touch only its own residuals and the magnets: a
-// sparse system.
+// sparse system. A solve that ends unusable (a reading that cannot be
+// evaluated, say) is refused rather than its start returned as fitted.
 double solve(ceres::Problem& problem) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
@@ -52,6 +54,7 @@ double solve(ceres::Problem& problem) {
   so.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
+  if (!summary.IsSolutionUsable()) fail("", 0, "--fit-magnets", "the magnets' fit failed: " + summary.message);
   return summary.final_cost;
 }
 

@@ -8,9 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <limits>
 #include <random>
 #include <tuple>
 
+#include "common/error.h"
 #include "common/kinematics.h"
 #include "support/test_support.h"
 #include "tracking/joint_bundle_residual.h"
@@ -132,6 +135,31 @@ TEST(MagnetCalibration, RecoversBothMagnetsFromAHingesMotion) {
   }
   EXPECT_NEAR(fit.chi2_per_dof_fitted, 1.0, 0.1);
   EXPECT_EQ(fit.frames, 200);
+}
+
+// A frame whose reading cannot be evaluated leaves both solves unusable:
+// they are refused, naming the option, not returned as if fitted.
+TEST(MagnetCalibration, AFitThatCannotBeEvaluatedIsRefused) {
+  const Rig rig = load_rig(magdot::test::source_path("config/rigs/elbow.yaml"));
+  const Unit &u1 = rig.units[0], &u2 = rig.units[1];
+  HingeMotion h = hinge_motion(u1, u2);
+  h.frames[17].proximal[3].b_uT.x() = std::numeric_limits<double>::quiet_NaN();
+  JointKinematics k;
+  k.dof = 1;
+  k.zero_R = rot_z(180.0);
+  k.centre_s1_mm = Eigen::Vector3d(-25.0, 18.0, 0.0);
+  k.centre_s2_mm = Eigen::Vector3d(25.0, 18.0, 0.0);
+  const std::vector<std::function<void()>> fits = {
+      [&] { fit_magnets(u1, u2, h.frames, FieldModel::kDipole); },
+      [&] { fit_joint_bundle(u1, u2, u1.magnet, u2.magnet, k, h.frames, std::nullopt, FieldModel::kDipole); }};
+  for (const auto& fit : fits) {
+    try {
+      fit();
+      ADD_FAILURE() << "a fit with a NaN reading was returned";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("--fit-magnets: the magnets' fit failed"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(MagnetCalibration, TheJointBundleTakesAHingesMagnetsAndKinematicsTogether) {
