@@ -1,5 +1,6 @@
 #include "common/rig.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -60,6 +61,19 @@ std::string YamlContext::id(const YAML::Node& node, const std::string& key) cons
     fail(node, key, "'" + v + "' is not an id: 1 to " + std::to_string(limits::kMaxIdLength) +
                         " of letters, digits, _, - and .");
   return v;
+}
+
+void YamlContext::check_keys(const YAML::Node& node, const std::string& key,
+                             std::initializer_list<const char*> allowed) const {
+  if (!node.IsMap()) fail(node, key, "expected a mapping");
+  for (const auto& kv : node) {
+    const std::string k = kv.first.Scalar();
+    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; }) == allowed.end()) {
+      std::string list;
+      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (expected one of " + list + ")");
+    }
+  }
 }
 
 double YamlContext::seconds(const YAML::Node& node, const std::string& key) const {

@@ -2,6 +2,7 @@
 // The rig model of SPEC §3: units (sensor layout, magnet) and the joints that
 // pair them. Every per-unit value comes from the rig file, never from code.
 #include <Eigen/Core>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -92,6 +93,9 @@ class YamlContext {
   Eigen::Vector3d vec3(const YAML::Node& node, const std::string& key) const;
   YAML::Node child(const YAML::Node& parent, const std::string& name,
                    const std::string& key) const;  // required
+  // Refuses a mapping with a key not in `allowed`, naming it and them (for
+  // the project's own files: a rig's unknown keys are ignored, SPEC §3).
+  void check_keys(const YAML::Node& node, const std::string& key, std::initializer_list<const char*> allowed) const;
   const std::string& file() const { return file_; }
 
  private:

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <regex>
 
 #include "common/error.h"
@@ -175,6 +176,11 @@ INSTANTIATE_TEST_SUITE_P(
                     "^s\\.yaml:3: motions\\.shoulder\\[0\\]: unknown motion 'twirl'"},
         BadScenario{"gait_on_2dof", "motions:\n  shoulder:\n    - gait: {style: walk, duration_s: 5}\n",
                     "^s\\.yaml:3: motions\\.shoulder\\[0\\]\\.gait: gait is for 1-DoF"},
+        BadScenario{"segment_unknown_key", "motions:\n  shoulder:\n    - hold: {theta_deg: 5, duration_s: 2, ramp: 1}\n",
+                    "^s\\.yaml:3: motions\\.shoulder\\[0\\]\\.hold\\.ramp: unknown key \\(expected one of theta_deg, "
+                    "phi_deg, duration_s, ramp_s\\)"},
+        BadScenario{"sweep_unknown_key", "motions:\n  shoulder:\n    - sweep: {from_deg: 0, to_deg: 10, period_s: 2, cycle: 3}\n",
+                    "^s\\.yaml:3: motions\\.shoulder\\[0\\]\\.sweep\\.cycle: unknown key"},
         BadScenario{"missing_period", "motions:\n  shoulder:\n    - sweep: {from_deg: 0, to_deg: 10}\n",
                     "^s\\.yaml:3: motions\\.shoulder\\[0\\]\\.sweep\\.period_s: missing"},
         BadScenario{"negative_duration", "motions:\n  shoulder:\n    - hold: {theta_deg: 5, duration_s: -1}\n",
@@ -194,6 +200,31 @@ INSTANTIATE_TEST_SUITE_P(
                     "^s\\.yaml:2: kinematics\\.elbow: unknown joint 'elbow'"},
         BadScenario{"noise_text", std::string(kMotion) + "noise: maybe\n", "^s\\.yaml:2: noise: expected true or false"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// Every shipped scenario parses with one of the shipped rigs: the keys the
+// parser refuses are none that a shipped file uses.
+TEST(Scenario, EveryShippedScenarioParsesWithOneOfTheShippedRigs) {
+  std::vector<Rig> rigs;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_path("config/rigs")))
+    rigs.push_back(load_rig(e.path().string()));
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(test::source_path("config/scenarios"))) {
+    if (e.path().extension() != ".yaml") continue;
+    ++files;
+    std::vector<std::string> refusals;
+    for (const Rig& rig : rigs) {
+      try {
+        parse_scenario(load_yaml_file(e.path().string()), e.path().string(), rig);
+        refusals.clear();
+        break;
+      } catch (const Error& err) {
+        refusals.push_back(err.what());
+      }
+    }
+    EXPECT_TRUE(refusals.empty()) << e.path() << ": " << ::testing::PrintToString(refusals);
+  }
+  EXPECT_GE(files, 10);
+}
 
 TEST(Kinematics, CanonicalHingeMatchesSpec) {
   JointGeometry g;

@@ -173,15 +173,18 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
     std::shared_ptr<MotionSegment> seg;
     Angles first;
     if (type == "sweep") {
+      y.check_keys(p, kk, {"from_deg", "from_phi_deg", "to_deg", "to_phi_deg", "period_s", "cycles"});
       Angles a{num("from_deg"), num_or("from_phi_deg", 0)}, b{num("to_deg"), num_or("to_phi_deg", 0)};
       const double period = seconds("period_s");
       seg = std::make_shared<Sweep>(a, b, period, cycles());
       first = a;
     } else if (type == "hold") {
+      y.check_keys(p, kk, {"theta_deg", "phi_deg", "duration_s", "ramp_s"});
       Angles s{num("theta_deg"), num_or("phi_deg", 0)};
       seg = std::make_shared<Hold>(s, seconds("duration_s"), num_or("ramp_s", 0));
       first = s;
     } else if (type == "random") {
+      y.check_keys(p, kk, {"duration_s", "theta_min_deg", "theta_max_deg", "phi_min_deg", "phi_max_deg", "max_hz"});
       const double lo = num("theta_min_deg"), hi = num("theta_max_deg");
       if (hi < lo) y.fail(p["theta_max_deg"], kk + ".theta_max_deg", "below theta_min_deg");
       const double plo = num_or("phi_min_deg", 0), phi = num_or("phi_max_deg", 0);
@@ -193,6 +196,7 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
       seg = r;
     } else if (type == "gait") {
       if (dof != 1) y.fail(item, kk, "gait is for 1-DoF (knee) joints");
+      y.check_keys(p, kk, {"style", "duration_s", "stride_hz"});
       const std::string style = y.string(y.child(p, "style", kk + ".style"), kk + ".style");
       if (style != "walk" && style != "jog" && style != "run")
         y.fail(p["style"], kk + ".style", "must be walk, jog or run (got '" + style + "')");
@@ -202,6 +206,7 @@ JointMotion parse_motion(const YamlContext& y, const YAML::Node& list, const std
       first = {knee_gait_deg(style, 0), 0};
     } else if (type == "raise") {
       if (dof != 2) y.fail(item, kk, "raise is for 2-DoF joints");
+      y.check_keys(p, kk, {"plane", "from_deg", "to_deg", "period_s", "cycles", "theta_deg"});
       const std::string plane = y.string(y.child(p, "plane", kk + ".plane"), kk + ".plane");
       const double from = num("from_deg"), to = num("to_deg");
       const double period = seconds("period_s");

@@ -43,19 +43,6 @@ Pose RoomMotion::root_pose(double t) const {
 
 namespace {
 
-void check_keys(const YamlContext& y, const YAML::Node& n, const std::string& key,
-                std::initializer_list<const char*> allowed) {
-  if (!n.IsMap()) y.fail(n, key, "expected a mapping");
-  for (const auto& kv : n) {
-    const std::string k = kv.first.Scalar();
-    if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return k == a; }) == allowed.end()) {
-      std::string list;
-      for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-      y.fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (expected one of " + list + ")");
-    }
-  }
-}
-
 double positive(const YamlContext& y, const YAML::Node& parent, const char* name,
                 const std::string& key, double fallback) {
   const double v = y.number_or(parent, name, key, fallback);
@@ -71,7 +58,7 @@ double non_negative(const YamlContext& y, const YAML::Node& parent, const char* 
 }
 
 TemperatureProfile parse_temperature(const YamlContext& y, const YAML::Node& n, const std::string& k) {
-  check_keys(y, n, k, {"profile", "value_C", "from_C", "to_C", "start_s", "duration_s", "tau_s"});
+  y.check_keys(n, k, {"profile", "value_C", "from_C", "to_C", "start_s", "duration_s", "tau_s"});
   TemperatureProfile t;
   const std::string prof = n["profile"] ? y.string(n["profile"], k + ".profile") : "constant";
   if (prof == "constant") {
@@ -101,7 +88,7 @@ void parse_kinematics(const YamlContext& y, const YAML::Node& root, const Rig& r
       const std::string jid = kv.first.Scalar();
       const std::string k = "kinematics." + jid;
       if (!rig.find_joint(jid)) y.fail(kv.first, k, "unknown joint '" + jid + "' (not in the rig)");
-      check_keys(y, kv.second, k, {"D_mm", "h_mm", "twist_deg", "skin_slope", "skin_axis"});
+      y.check_keys(kv.second, k, {"D_mm", "h_mm", "twist_deg", "skin_slope", "skin_axis"});
       JointGeometry& g = s.geometry[jid];
       g.D_mm = positive(y, kv.second, "D_mm", k + ".D_mm", g.D_mm);
       g.h_mm = non_negative(y, kv.second, "h_mm", k + ".h_mm", g.h_mm);
@@ -141,7 +128,7 @@ void parse_motions(const YamlContext& y, const YAML::Node& root, const Rig& rig,
 // sensor_errors: the magnitudes each sensor draws its errors from.
 void parse_sensor_errors(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node e = root["sensor_errors"]) {
-    check_keys(y, e, "sensor_errors",
+    y.check_keys(e, "sensor_errors",
                {"gain_sigma", "cross_sigma", "offset_sigma_uT", "k_mean_per_C", "k_sigma_per_C", "temp_noise_C"});
     SensorErrors& se = s.errors;
     se.gain_sigma = non_negative(y, e, "gain_sigma", "sensor_errors.gain_sigma", se.gain_sigma);
@@ -156,7 +143,7 @@ void parse_sensor_errors(const YamlContext& y, const YAML::Node& root, const Rig
 // skin: the units remounted on the skin at given times.
 void parse_skin(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node sk = root["skin"]) {
-    check_keys(y, sk, "skin", {"remount_deg", "remount_mm", "remount_times_s"});
+    y.check_keys(sk, "skin", {"remount_deg", "remount_mm", "remount_times_s"});
     s.remount_deg = non_negative(y, sk, "remount_deg", "skin.remount_deg", 0.0);
     s.remount_mm = non_negative(y, sk, "remount_mm", "skin.remount_mm", 0.0);
     if (const YAML::Node rt = sk["remount_times_s"]) {
@@ -180,7 +167,7 @@ void parse_interference(const YamlContext& y, const YAML::Node& root, const Rig&
       const YAML::Node p = item.begin()->second;
       const std::string kk = k + "." + type;
       if (type == "dipole") {
-        check_keys(y, p, kk, {"moment_Am2", "path"});
+        y.check_keys(p, kk, {"moment_Am2", "path"});
         MovingDipole d;
         d.moment_Am2 = y.vec3(y.child(p, "moment_Am2", kk + ".moment_Am2"), kk + ".moment_Am2");
         const YAML::Node path = y.child(p, "path", kk + ".path");
@@ -195,13 +182,13 @@ void parse_interference(const YamlContext& y, const YAML::Node& root, const Rig&
         }
         s.dipoles.push_back(d);
       } else if (type == "field_step") {
-        check_keys(y, p, kk, {"t_s", "delta_uT"});
+        y.check_keys(p, kk, {"t_s", "delta_uT"});
         FieldStep f;
         f.t_s = non_negative(y, p, "t_s", kk + ".t_s", 0.0);
         f.delta_uT = y.vec3(y.child(p, "delta_uT", kk + ".delta_uT"), kk + ".delta_uT");
         s.steps.push_back(f);
       } else if (type == "iron") {
-        check_keys(y, p, kk, {"position_mm", "alpha_Am2_per_uT"});
+        y.check_keys(p, kk, {"position_mm", "alpha_Am2_per_uT"});
         IronObject o;
         o.position_mm = y.vec3(y.child(p, "position_mm", kk + ".position_mm"), kk + ".position_mm");
         o.alpha_Am2_per_uT = non_negative(y, p, "alpha_Am2_per_uT", kk + ".alpha_Am2_per_uT", 0.0);
@@ -216,7 +203,7 @@ void parse_interference(const YamlContext& y, const YAML::Node& root, const Rig&
 // room: the body walking and turning in the room's field.
 void parse_room(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node r = root["room"]) {
-    check_keys(y, r, "room", {"speed_mm_s", "radius_mm", "yaw_rate_deg_s"});
+    y.check_keys(r, "room", {"speed_mm_s", "radius_mm", "yaw_rate_deg_s"});
     s.room.speed_mm_s = non_negative(y, r, "speed_mm_s", "room.speed_mm_s", 0.0);
     s.room.radius_mm = positive(y, r, "radius_mm", "room.radius_mm", 2000.0);
     s.room.yaw_rate_deg_s = y.number_or(r, "yaw_rate_deg_s", "room.yaw_rate_deg_s", 0.0);
@@ -226,7 +213,7 @@ void parse_room(const YamlContext& y, const YAML::Node& root, const Rig& rig, Sc
 // calibration: the recordings written beside the session.
 void parse_calibration_recordings(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node c = root["calibration"]) {
-    check_keys(y, c, "calibration", {"bias_s", "bias_temp_C", "thermal_s", "thermal_from_C", "thermal_to_C", "iron_s"});
+    y.check_keys(c, "calibration", {"bias_s", "bias_temp_C", "thermal_s", "thermal_from_C", "thermal_to_C", "iron_s"});
     s.bias_s = y.seconds_or(c, "bias_s", "calibration.bias_s", s.bias_s);
     s.bias_temp_C = y.number_or(c, "bias_temp_C", "calibration.bias_temp_C", s.bias_temp_C);
     s.thermal_s = y.seconds_or(c, "thermal_s", "calibration.thermal_s", s.thermal_s);
@@ -241,7 +228,7 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
   Scenario s;
   s.source = name;
   if (!root.IsMap()) fail(name, 0, "", "expected a mapping");
-  check_keys(y, root, "",
+  y.check_keys(root, "",
              {"description", "seed", "rate_hz", "duration_s", "noise", "magnets", "kinematics",
               "motions", "temperature", "sensor_errors", "clock", "drop_probability",
               "earth_field_uT", "skin", "interference", "room", "calibration"});
@@ -253,7 +240,7 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
   if (s.rate_hz > 200) y.fail(root["rate_hz"], "rate_hz", "must be at most 200 Hz (the MLX90393 array's limit)");
   if (root["noise"]) s.noise = y.boolean(root["noise"], "noise");
   if (const YAML::Node m = root["magnets"]) {
-    check_keys(y, m, "magnets", {"model", "moment_tolerance_pct", "direction_tolerance_deg", "position_tolerance_mm"});
+    y.check_keys(m, "magnets", {"model", "moment_tolerance_pct", "direction_tolerance_deg", "position_tolerance_mm"});
     const std::string model = m["model"] ? y.string(m["model"], "magnets.model") : "cylinder";
     if (model != "cylinder" && model != "dipole")
       y.fail(m["model"], "magnets.model", "must be cylinder or dipole");
@@ -271,7 +258,7 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
   if (const YAML::Node t = root["temperature"]) s.temperature = parse_temperature(y, t, "temperature");
   parse_sensor_errors(y, root, rig, s);
   if (const YAML::Node c = root["clock"]) {
-    check_keys(y, c, "clock", {"offset_ms_sigma", "jitter_ms"});
+    y.check_keys(c, "clock", {"offset_ms_sigma", "jitter_ms"});
     s.clock_offset_ms_sigma = non_negative(y, c, "offset_ms_sigma", "clock.offset_ms_sigma", 0.0);
     s.jitter_ms = non_negative(y, c, "jitter_ms", "clock.jitter_ms", 0.0);
   }
