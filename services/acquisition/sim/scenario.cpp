@@ -129,7 +129,7 @@ void parse_motions(const YamlContext& y, const YAML::Node& root, const Rig& rig,
 void parse_sensor_errors(const YamlContext& y, const YAML::Node& root, const Rig& rig, Scenario& s) {
   if (const YAML::Node e = root["sensor_errors"]) {
     y.check_keys(e, "sensor_errors",
-               {"gain_sigma", "cross_sigma", "offset_sigma_uT", "k_mean_per_C", "k_sigma_per_C", "temp_noise_C"});
+                 {"gain_sigma", "cross_sigma", "offset_sigma_uT", "k_mean_per_C", "k_sigma_per_C", "temp_noise_C"});
     SensorErrors& se = s.errors;
     se.gain_sigma = non_negative(y, e, "gain_sigma", "sensor_errors.gain_sigma", se.gain_sigma);
     se.cross_sigma = non_negative(y, e, "cross_sigma", "sensor_errors.cross_sigma", se.cross_sigma);
@@ -229,9 +229,9 @@ Scenario parse_scenario_document(const YAML::Node& root, const std::string& name
   s.source = name;
   if (!root.IsMap()) fail(name, 0, "", "expected a mapping");
   y.check_keys(root, "",
-             {"description", "seed", "rate_hz", "duration_s", "noise", "magnets", "kinematics",
-              "motions", "temperature", "sensor_errors", "clock", "drop_probability",
-              "earth_field_uT", "skin", "interference", "room", "calibration"});
+               {"description", "seed", "rate_hz", "duration_s", "noise", "magnets", "kinematics",
+                "motions", "temperature", "sensor_errors", "clock", "drop_probability",
+                "earth_field_uT", "skin", "interference", "room", "calibration"});
   if (root["seed"]) {
     const long seed = y.integer(root["seed"], "seed", 0, 1L << 53);
     s.seed = static_cast<unsigned long>(seed);
