@@ -144,31 +144,31 @@ ratio() {  # "a[/b]" over "c[/d]"
   echo "| scenario | free bound | free | joint bound | joint+field bound | joint model | causal (bound) | full (bound) | causal / free bound | full / free bound | within 2σ: joint, causal, full |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
 } >> "$out.tmp"
-for c in "${beyond[@]}"; do
-  read -r rig sc joint win magnets skin <<<"$c"
-  r="$root/config/rigs/$rig.yaml"; s="$root/config/scenarios/$sc.yaml"; d="$work/beyond-$sc-$magnets"
-  fit=(); name=$sc; [ "$magnets" = fit ] && fit=(--fit-magnets) && name="$sc, magnets fitted"
-  echo "==> beyond: $name" >&2
+# One run of a beyond case: beyond_run RIG SCENARIO_FILE DIR JOINT WINDOW MAGNETS [SKIN];
+# leaves DIR/{free,joint}-{none,causal,full}.eval and DIR/crlb-{free,joint,joint+field,causal,full}.txt.
+beyond_run() {
+  local rig=$1 s=$2 d=$3 joint=$4 win=$5 magnets=$6 skin=${7:-}
+  local r="$root/config/rigs/$rig.yaml" fit=() window=() skip=15 free_cal landmark=9:13:90 run m f c b
+  [ "$magnets" = fit ] && fit=(--fit-magnets)
   "$magdot" simulate --rig "$r" --scenario "$s" --out "$d" >/dev/null
   "$magdot" calibrate thermal --rig "$r" --input "$d/thermal.csv" --out "$d/cal.yaml" >/dev/null
   "$magdot" calibrate iron --rig "$r" --input "$d/iron.csv" --cal "$d/cal.yaml" --out "$d/cal.yaml" >/dev/null
   "$magdot" calibrate bias --rig "$r" --input "$d/bias.csv" --cal "$d/cal.yaml" --out "$d/cal.yaml" >/dev/null
-  window=(); skip=15
   case "$win" in
     -) ;;
     *:*) window=(--from "${win%%:*}" --to "${win##*:}"); skip=${win##*:} ;;
     *) window=(--to "$win") ;;
   esac
-  free_cal="$d/cal.yaml"; landmark=9:13:90
-  case "${skin:-}" in skin:*) landmark=9:13:90:${skin#skin:}; skin=skin ;; esac
-  if [ "${skin:-}" = skin ]; then  # the free solve's own skin correction, for its column
+  free_cal="$d/cal.yaml"
+  case "$skin" in skin:*) landmark=9:13:90:${skin#skin:}; skin=skin ;; esac
+  if [ "$skin" = skin ]; then  # the free solve's own skin correction, for its column
     free_cal="$d/cal_free.yaml"
     "$magdot" calibrate skin --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
       --zero 1:5 --landmark "$landmark" --out "$free_cal" >&2
   fi
   "$magdot" calibrate joint --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
     "${window[@]}" "${fit[@]}" --out "$d/cal.yaml" >&2
-  if [ "${skin:-}" = skin ]; then
+  if [ "$skin" = skin ]; then
     "$magdot" calibrate skin --rig "$r" --cal "$d/cal.yaml" --input "$d/session.csv" --joint "$joint" \
       --zero 1:5 --landmark "$landmark" --out "$d/cal.yaml" >&2
   fi
@@ -184,7 +184,7 @@ for c in "${beyond[@]}"; do
   done
   # The skin rows' bounds over the evaluated frames: at their zero hold a
   # 2-DoF joint's φ is not defined.
-  bskip=(); [ "${skin:-}" = skin ] && bskip=(--skip "$skip")
+  local bskip=(); [ "$skin" = skin ] && bskip=(--skip "$skip")
   for b in free joint joint+field; do
     "$magdot" crlb --rig "$r" --scenario "$s" --model "$b" "${bskip[@]}" > "$d/crlb-$b.txt"
   done
@@ -192,6 +192,13 @@ for c in "${beyond[@]}"; do
     "$magdot" crlb --rig "$r" --scenario "$s" --model joint+field --smooth "$f" --motion-noise "${q[$f]}" \
       --motion-noise-window "$motion_window" "${bskip[@]}" > "$d/crlb-$f.txt"
   done
+}
+for c in "${beyond[@]}"; do
+  read -r rig sc joint win magnets skin <<<"$c"
+  d="$work/beyond-$sc-$magnets"
+  name=$sc; [ "$magnets" = fit ] && name="$sc, magnets fitted"
+  echo "==> beyond: $name" >&2
+  beyond_run "$rig" "$root/config/scenarios/$sc.yaml" "$d" "$joint" "$win" "$magnets" "${skin:-}"
   fb=$(bound_of "$d/crlb-free.txt"); causal=$(rmse "$d/joint-causal.eval"); full=$(rmse "$d/joint-full.eval")
   echo "| $name | $fb | $(rmse "$d/free-none.eval") | $(bound_of "$d/crlb-joint.txt") | $(bound_of "$d/crlb-joint+field.txt") |" \
        "$(rmse "$d/joint-none.eval") | $causal ($(bound_of "$d/crlb-causal.txt")) | $full ($(bound_of "$d/crlb-full.txt")) |" \
@@ -208,6 +215,41 @@ done
   echo "bound holds for motion drawn from its prior (white angular acceleration); motion"
   echo "smoother than that (the sweeps) lets the filter beat it, and its σ is then cautious."
 } >> "$out.tmp"
+# The Done-when's three cases again with other seeds: the motion, every
+# sensor's and magnet's errors and the calibration recordings drawn anew.
+seed_cases=(
+  "elbow elbow_sweep_real_skin elbow 14:29 fit skin"
+  "knee knee_gait_real_skin knee 14:29 fit skin"
+  "shoulder shoulder_random_real_skin shoulder 14:29 fit skin:0"
+)
+seeds=(1 2 3 4)
+{
+  echo
+  echo "### Other seeds"
+  echo
+  echo "The last three rows of the table above drawn again with other seeds (\`seed:\` in the"
+  echo "scenario): a new motion, new sensor and magnet errors, new calibration recordings. Ratios"
+  echo "to each run's own bounds: the filters' (\`crlb --model joint+field --smooth ...\`) and the"
+  echo "free per-frame one. The bounds take the calibrations (thermal, iron, bias, joint, skin)"
+  echo "as exact; what those leave over is a bias the smoothers cannot average away, and beside"
+  echo "their bounds of a few tenths of a degree it shows, by how much depending on the draw."
+  echo
+  echo "| scenario | seed | causal (bound) | full (bound) | causal / own bound | full / own bound | causal / free bound | full / free bound |"
+  echo "|---|---|---|---|---|---|---|---|"
+} >> "$out.tmp"
+for c in "${seed_cases[@]}"; do
+  read -r rig sc joint win magnets skin <<<"$c"
+  for seed in "$(sed -n 's/^seed: *\([0-9]*\).*/\1/p' "$root/config/scenarios/$sc.yaml")" "${seeds[@]}"; do
+    d="$work/seed-$sc-$seed"; mkdir -p "$d"
+    sed "s/^seed: .*/seed: $seed/" "$root/config/scenarios/$sc.yaml" > "$d/scenario.yaml"
+    echo "==> seeds: $sc, seed $seed" >&2
+    beyond_run "$rig" "$d/scenario.yaml" "$d" "$joint" "$win" "$magnets" "${skin:-}"
+    fb=$(bound_of "$d/crlb-free.txt"); causal=$(rmse "$d/joint-causal.eval"); full=$(rmse "$d/joint-full.eval")
+    echo "| $sc | $seed | $causal ($(bound_of "$d/crlb-causal.txt")) | $full ($(bound_of "$d/crlb-full.txt")) |" \
+         "$(ratio "$causal" "$(bound_of "$d/crlb-causal.txt")") | $(ratio "$full" "$(bound_of "$d/crlb-full.txt")") |" \
+         "$(ratio "$causal" "$fb") | $(ratio "$full" "$fb") |" >> "$out.tmp"
+  done
+done
 # Drift over four hours: Accuracy.FourHourRunsDoNotDrift, whose printed
 # figures become the table (MAGDOT_ACCURACY_DRIFT=0 leaves it out: the suite
 # runs that test by itself).
