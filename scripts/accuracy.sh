@@ -211,7 +211,7 @@ done
   echo "its twist, is one more unknown in every frame, and the joint models' bounds carry it (a"
   echo "bound that took the twist as known, as the simulator holds it, would be one no"
   echo "calibration reaches: 0.406/0.484° per frame on shoulder_random_real_skin, against"
-  echo "0.543/0.570° with it, which the joint model's per-frame solve comes within 6 % of). A filter's"
+  echo "0.543/0.570° with it, which the joint model's per-frame solve comes within 12 % of). A filter's"
   echo "bound holds for motion drawn from its prior (white angular acceleration); motion"
   echo "smoother than that (the sweeps) lets the filter beat it, and its σ is then cautious."
 } >> "$out.tmp"

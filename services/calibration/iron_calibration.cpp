@@ -1,6 +1,7 @@
 #include "calibration/iron_calibration.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -26,23 +27,90 @@ Eigen::Matrix<double, 9, 1> row(const Eigen::Vector3d& p) {
   return r;
 }
 
+// Each sphere map S leaves its sensor's gain G as S·G = λ R, a scale and a
+// rotation that no sphere shows. All of a unit's sensors read the one uniform
+// field b in a frame, so each sensor's u = S (x − c) is λ b with its own λ:
+// alternately the field as the other sensors see it (their u / λ, weighted
+// by 1/σ², so that the quiet sensors set it) and each λ fitted to it by least
+// squares, the λ held to a mean of 1 weighted so too (the array's scale is its
+// average sensor's). The turn R is left: 300 s of the Earth's field fix it
+// to 0.1° or so a sensor, about as far as a sensor's own is off, and fitting
+// it anyway cost shoulder_random (seed 1, exact sensors) 0.16° in θ.
+// Returns the maps S / λ.
+constexpr int kMaxAlignIterations = 100;
+constexpr double kAlignTolerance = 1e-12;
+template <typename Frames>
+std::vector<Eigen::Matrix3d> scaled_to_the_array(const Frames& frames, const std::vector<Eigen::Matrix3d>& soft,
+                                                 const std::vector<Eigen::Vector3d>& hard) {
+  const size_t n = soft.size();
+  std::vector<double> scale(n, 1.0), fitted(n), w(n), precision(n), ub(n), bb(n);
+  std::vector<Eigen::Vector3d> u(n);
+  for (int it = 0; it < kMaxAlignIterations; ++it) {
+    std::fill(ub.begin(), ub.end(), 0.0);
+    std::fill(bb.begin(), bb.end(), 0.0);
+    std::fill(precision.begin(), precision.end(), 0.0);
+    for (const auto& f : frames) {
+      if (f.size() < 2) continue;
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      double weight = 0.0;
+      for (const auto& r : f) {
+        u[r.sensor] = soft[r.sensor] * (r.b_uT - hard[r.sensor]);
+        w[r.sensor] = 1.0 / (r.sigma_uT * r.sigma_uT);
+        sum += w[r.sensor] / scale[r.sensor] * u[r.sensor];
+        weight += w[r.sensor];
+        precision[r.sensor] += w[r.sensor];
+      }
+      for (const auto& r : f) {
+        const int s = r.sensor;
+        // The others' field: not this sensor's own noise.
+        const Eigen::Vector3d b = (sum - w[s] / scale[s] * u[s]) / (weight - w[s]);
+        ub[s] += u[s].dot(b);
+        bb[s] += b.squaredNorm();
+      }
+    }
+    double mean = 0.0, total = 0.0;
+    for (size_t s = 0; s < n; ++s) {
+      fitted[s] = ub[s] / bb[s];
+      mean += precision[s] * fitted[s];
+      total += precision[s];
+    }
+    mean /= total;
+    double change = 0.0;
+    for (size_t s = 0; s < n; ++s) {
+      const double next = fitted[s] / mean;
+      change = std::max(change, std::abs(next - scale[s]));
+      scale[s] = next;
+    }
+    if (change < kAlignTolerance) break;
+  }
+  std::vector<Eigen::Matrix3d> out(n);
+  for (size_t s = 0; s < n; ++s) out[s] = soft[s] / scale[s];
+  return out;
+}
+
 }  // namespace
 
-IronFit::IronFit(const Rig& rig, const Calibration& cal) : rig_(rig), thermal_only_(cal), thermal_(rig, &thermal_only_) {
+IronFit::IronFit(const Rig& rig, const Calibration& cal)
+    : rig_(rig), thermal_only_(cal), thermal_(rig, &thermal_only_), noise_(rig, nullptr) {
   for (auto& [id, u] : thermal_only_.units) u.bias_uT.reset(), u.soft_iron.reset();
 }
 
 void IronFit::add(const UnitFrame& raw) {
   UnitFrame f = raw;
-  if (thermal_only_.units.count(f.unit)) thermal_.apply(f);
-  auto& uf = points_[f.unit];
-  uf.resize(rig_.find_unit(f.unit)->sensors_mm.size());
-  for (const auto& r : f.readings) uf[r.sensor].push_back(r.b_uT);
+  if (thermal_only_.units.count(f.unit))
+    thermal_.apply(f);
+  else
+    noise_.apply(f);
+  auto& together = frames_[f.unit].emplace_back();
+  for (const auto& r : f.readings) together.push_back({static_cast<int>(r.sensor), r.b_uT, r.sigma_uT});
 }
 
 void IronFit::finish(Calibration& cal, const std::string& source) const {
-  if (points_.empty()) fail(source, 0, "", "no frames in the iron source");
-  for (const auto& [unit, uf] : points_) {
+  if (frames_.empty()) fail(source, 0, "", "no frames in the iron source");
+  for (const auto& [unit, frames] : frames_) {
+    std::vector<std::vector<Eigen::Vector3d>> uf(rig_.find_unit(unit)->sensors_mm.size());
+    for (const auto& f : frames)
+      for (const Seen& r : f) uf[r.sensor].push_back(r.b_uT);
     std::vector<Eigen::Matrix3d> soft(uf.size());
     std::vector<Eigen::Vector3d> hard(uf.size());
     double sum2 = 0;
@@ -86,11 +154,14 @@ void IronFit::finish(Calibration& cal, const std::string& source) const {
       S /= std::cbrt(S.determinant());
       soft[s] = S;
       hard[s] = mean + scale * centre_n;
+    }
+    soft = scaled_to_the_array(frames, soft, hard);
+    for (size_t s = 0; s < uf.size(); ++s) {
       double radius = 0;
-      for (const auto& p : points) radius += (S * (p - hard[s])).norm();
-      radius /= points.size();
-      for (const auto& p : points) {
-        const double e = (S * (p - hard[s])).norm() / radius - 1.0;
+      for (const auto& p : uf[s]) radius += (soft[s] * (p - hard[s])).norm();
+      radius /= uf[s].size();
+      for (const auto& p : uf[s]) {
+        const double e = (soft[s] * (p - hard[s])).norm() / radius - 1.0;
         sum2 += e * e;
         ++n;
       }

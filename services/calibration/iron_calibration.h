@@ -1,8 +1,10 @@
 #pragma once
 // Hard- and soft-iron calibration: per sensor, the ellipsoid that the
 // (thermally corrected) readings of a unit turned about in a uniform field
-// lie on, and the map that turns it into a sphere. Fed frame by frame: from
-// a recording (fit_iron) or a live stream alike.
+// lie on, and the map that turns it into a sphere; then each sensor's scale
+// set against the array's, since all of a unit's sensors see that one field
+// in every frame. Fed frame by frame: from a recording (fit_iron) or a live
+// stream alike.
 #include <map>
 #include <string>
 #include <vector>
@@ -33,7 +35,14 @@ class IronFit {
   const Rig& rig_;
   Calibration thermal_only_;
   FrameCorrector thermal_;  // corrects with thermal_only_
-  std::map<std::string, std::vector<std::vector<Eigen::Vector3d>>> points_;  // unit → sensor → readings
+  FrameCorrector noise_;    // no correction: the readings' σ alone
+  // unit → frame → its readings, as they were seen together, with their σ.
+  struct Seen {
+    int sensor;
+    Eigen::Vector3d b_uT;
+    double sigma_uT;
+  };
+  std::map<std::string, std::vector<std::vector<Seen>>> frames_;
 };
 
 // The fit over a whole raw recording (SPEC §4 format).

@@ -26,9 +26,11 @@ struct PoseSample {
 };
 
 // The least motion that excites a model: a hinge must turn through this
-// range, a ball joint this much (RMS) about its second axis of motion.
+// range, a ball joint this much (RMS) about its second axis of motion (a
+// shoulder raised in one plane shows 2.4-3.5° there, the free solve's noise
+// and the twist; shoulder_random's whole session 7.9°).
 constexpr double kMinHingeRange_deg = 20.0;
-constexpr double kMinBallSpread_deg = 8.0;
+constexpr double kMinBallSpread_deg = 5.0;
 constexpr long kMinJointFrames = 50;
 // A hinge's skin turn (JointKinematics::skin_turn) is fitted where it turned
 // through this much, and kept where it is this many σ from 0.

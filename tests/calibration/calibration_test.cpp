@@ -267,9 +267,11 @@ TEST(CalibrationFile, KeepsABallJointsSkinTurn) {
 namespace magdot::calibration {
 namespace {
 
-// Gains and cross-axis terms of several percent: the fitted map S undoes them
-// up to a rotation, S·G ≈ orthogonal, which G alone is far from.
-TEST(IronCalibration, MapsTheEllipsoidOntoASphere) {
+// Gains and cross-axis terms of several percent (the gain G of each sensor).
+// Calibrated, S·G is a turn for every sensor, where G alone is far from one,
+// and a turn of one size for all of a unit's sensors: each sphere map alone
+// leaves its sensor's own scale, which only the array's common field shows.
+TEST(IronCalibration, MapsEverySensorOntoTheArraysSphere) {
   const Rig rig = elbow();
   const auto [dir, sc] = simulate_scenario("iron_fit", "seed: 12\nmotions: {elbow: [{hold: {theta_deg: 0, duration_s: 1}}]}\n"
                                                        "sensor_errors: {gain_sigma: 0.05, cross_sigma: 0.02}\n"
@@ -277,20 +279,29 @@ TEST(IronCalibration, MapsTheEllipsoidOntoASphere) {
   Calibration cal;
   fit_iron(rig, dir + "/iron.csv", cal);
   sim::Simulator truth(rig, sc);
-  double worst_before = 0, worst_after = 0;
+  double worst_before = 0, worst_after = 0, raw_scales = 0, scales = 0;
   for (const auto& u : rig.units) {
     // The radial residual is the noise: σ ≈ 2 µT on a 50 µT sphere.
     EXPECT_LT(cal.units.at(u.id).iron_fit_rms_pct, 6.0);
+    double raw_lo = 1e9, raw_hi = 0, lo = 1e9, hi = 0;
     for (size_t s = 0; s < u.sensors_mm.size(); ++s) {
-      const Eigen::Matrix3d G = truth.errors(u.id)[s].gain / std::cbrt(truth.errors(u.id)[s].gain.determinant());
+      const Eigen::Matrix3d& G = truth.errors(u.id)[s].gain;
       const Eigen::Matrix3d SG = (*cal.units.at(u.id).soft_iron)[s] * G;
-      worst_before = std::max(worst_before, (G.transpose() * G - Eigen::Matrix3d::Identity()).norm());
-      worst_after = std::max(worst_after, (SG.transpose() * SG - Eigen::Matrix3d::Identity()).norm());
+      const double raw = std::cbrt(G.determinant()), size = std::cbrt(SG.determinant());
+      const Eigen::Matrix3d Gn = G / raw, turn = SG / size;
+      worst_before = std::max(worst_before, (Gn.transpose() * Gn - Eigen::Matrix3d::Identity()).norm());
+      worst_after = std::max(worst_after, (turn.transpose() * turn - Eigen::Matrix3d::Identity()).norm());
+      raw_lo = std::min(raw_lo, raw), raw_hi = std::max(raw_hi, raw), lo = std::min(lo, size), hi = std::max(hi, size);
     }
+    raw_scales = std::max(raw_scales, raw_hi / raw_lo - 1.0);
+    scales = std::max(scales, hi / lo - 1.0);
   }
-  std::printf("max |GᵀG − I| %.4f, after the iron map %.4f\n", worst_before, worst_after);
+  std::printf("max |GᵀG − I| %.4f, after the iron map %.4f; the sensors' scales %.2f %% apart, after it %.3f %%\n",
+              worst_before, worst_after, 100.0 * raw_scales, 100.0 * scales);
   EXPECT_GT(worst_before, 0.05);
   EXPECT_LT(worst_after, 0.02);
+  EXPECT_GT(raw_scales, 0.03);
+  EXPECT_LT(scales, 0.005);
 }
 
 TEST(IronCalibration, RefusesAUnitThatWasNotTurned) {
