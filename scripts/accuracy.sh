@@ -245,8 +245,8 @@ for c in "${seed_cases[@]}"; do
     echo "==> seeds: $sc, seed $seed" >&2
     beyond_run "$rig" "$d/scenario.yaml" "$d" "$joint" "$win" "$magnets" "${skin:-}"
     fb=$(bound_of "$d/crlb-free.txt"); causal=$(rmse "$d/joint-causal.eval"); full=$(rmse "$d/joint-full.eval")
-    echo "| $sc | $seed | $causal ($(bound_of "$d/crlb-causal.txt")) | $full ($(bound_of "$d/crlb-full.txt")) |" \
-         "$(ratio "$causal" "$(bound_of "$d/crlb-causal.txt")") | $(ratio "$full" "$(bound_of "$d/crlb-full.txt")") |" \
+    cb=$(bound_of "$d/crlb-causal.txt"); sb=$(bound_of "$d/crlb-full.txt")
+    echo "| $sc | $seed | $causal ($cb) | $full ($sb) | $(ratio "$causal" "$cb") | $(ratio "$full" "$sb") |" \
          "$(ratio "$causal" "$fb") | $(ratio "$full" "$fb") |" >> "$out.tmp"
   done
 done

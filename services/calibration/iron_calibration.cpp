@@ -43,36 +43,47 @@ template <typename Frames>
 std::vector<Eigen::Matrix3d> scaled_to_the_array(const Frames& frames, const std::vector<Eigen::Matrix3d>& soft,
                                                  const std::vector<Eigen::Vector3d>& hard) {
   const size_t n = soft.size();
-  std::vector<double> scale(n, 1.0), fitted(n), w(n), precision(n), ub(n), bb(n);
-  std::vector<Eigen::Vector3d> u(n);
+  // Every frame of two sensors or more, its readings on their spheres (u) and
+  // their weights: the same in every iteration.
+  struct Mapped {
+    int sensor;
+    Eigen::Vector3d u;
+    double w;
+  };
+  std::vector<std::vector<Mapped>> mapped;
+  std::vector<double> precision(n, 0.0);
+  for (const auto& f : frames) {
+    if (f.size() < 2) continue;
+    auto& m = mapped.emplace_back();
+    for (const auto& r : f) {
+      m.push_back({r.sensor, soft[r.sensor] * (r.b_uT - hard[r.sensor]), 1.0 / (r.sigma_uT * r.sigma_uT)});
+      precision[r.sensor] += m.back().w;
+    }
+  }
+  double total = 0.0;
+  for (const double p : precision) total += p;
+  std::vector<double> scale(n, 1.0), fitted(n), ub(n), bb(n);
   for (int it = 0; it < kMaxAlignIterations; ++it) {
     std::fill(ub.begin(), ub.end(), 0.0);
     std::fill(bb.begin(), bb.end(), 0.0);
-    std::fill(precision.begin(), precision.end(), 0.0);
-    for (const auto& f : frames) {
-      if (f.size() < 2) continue;
+    for (const auto& f : mapped) {
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       double weight = 0.0;
-      for (const auto& r : f) {
-        u[r.sensor] = soft[r.sensor] * (r.b_uT - hard[r.sensor]);
-        w[r.sensor] = 1.0 / (r.sigma_uT * r.sigma_uT);
-        sum += w[r.sensor] / scale[r.sensor] * u[r.sensor];
-        weight += w[r.sensor];
-        precision[r.sensor] += w[r.sensor];
+      for (const Mapped& r : f) {
+        sum += r.w / scale[r.sensor] * r.u;
+        weight += r.w;
       }
-      for (const auto& r : f) {
-        const int s = r.sensor;
+      for (const Mapped& r : f) {
         // The others' field: not this sensor's own noise.
-        const Eigen::Vector3d b = (sum - w[s] / scale[s] * u[s]) / (weight - w[s]);
-        ub[s] += u[s].dot(b);
-        bb[s] += b.squaredNorm();
+        const Eigen::Vector3d b = (sum - r.w / scale[r.sensor] * r.u) / (weight - r.w);
+        ub[r.sensor] += r.u.dot(b);
+        bb[r.sensor] += b.squaredNorm();
       }
     }
-    double mean = 0.0, total = 0.0;
+    double mean = 0.0;
     for (size_t s = 0; s < n; ++s) {
       fitted[s] = ub[s] / bb[s];
       mean += precision[s] * fitted[s];
-      total += precision[s];
     }
     mean /= total;
     double change = 0.0;
