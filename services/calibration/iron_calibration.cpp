@@ -36,12 +36,15 @@ Eigen::Matrix<double, 9, 1> row(const Eigen::Vector3d& p) {
 // average sensor's). The turn R is left: 300 s of the Earth's field fix it
 // to 0.1° or so a sensor, about as far as a sensor's own is off, and fitting
 // it anyway cost shoulder_random (seed 1, exact sensors) 0.16° in θ.
-// Returns the maps S / λ.
+// Returns each λ.
 constexpr int kMaxAlignIterations = 100;
 constexpr double kAlignTolerance = 1e-12;
+// A sensor's gain lies within a few percent of its neighbours': a λ beyond
+// these means the sensors did not read one turning field.
+constexpr double kMinArrayScale = 0.8, kMaxArrayScale = 1.25;
 template <typename Frames>
-std::vector<Eigen::Matrix3d> scaled_to_the_array(const Frames& frames, const std::vector<Eigen::Matrix3d>& soft,
-                                                 const std::vector<Eigen::Vector3d>& hard) {
+std::vector<double> array_scales(const Frames& frames, const std::vector<Eigen::Matrix3d>& soft,
+                                 const std::vector<Eigen::Vector3d>& hard) {
   const size_t n = soft.size();
   // Every frame of two sensors or more, its readings on their spheres (u) and
   // their weights: the same in every iteration.
@@ -94,9 +97,7 @@ std::vector<Eigen::Matrix3d> scaled_to_the_array(const Frames& frames, const std
     }
     if (change < kAlignTolerance) break;
   }
-  std::vector<Eigen::Matrix3d> out(n);
-  for (size_t s = 0; s < n; ++s) out[s] = soft[s] / scale[s];
-  return out;
+  return scale;
 }
 
 }  // namespace
@@ -166,7 +167,15 @@ void IronFit::finish(Calibration& cal, const std::string& source) const {
       soft[s] = S;
       hard[s] = mean + scale * centre_n;
     }
-    soft = scaled_to_the_array(frames, soft, hard);
+    const std::vector<double> lambda = array_scales(frames, soft, hard);
+    for (size_t s = 0; s < uf.size(); ++s) {
+      if (!(lambda[s] > kMinArrayScale && lambda[s] < kMaxArrayScale))
+        fail(source, 0, "unit " + unit,
+             "sensor " + std::to_string(s) + ": its scale against the unit's other sensors is " +
+                 std::to_string(lambda[s]).substr(0, 6) +
+                 ": they did not read one turning field (the unit was not turned, or a magnet moved near it)");
+      soft[s] /= lambda[s];
+    }
     for (size_t s = 0; s < uf.size(); ++s) {
       double radius = 0;
       for (const auto& p : uf[s]) radius += (soft[s] * (p - hard[s])).norm();

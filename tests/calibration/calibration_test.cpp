@@ -310,5 +310,22 @@ TEST(IronCalibration, RefusesAUnitThatWasNotTurned) {
   EXPECT_THAT(test::error_of([&] { fit_iron(elbow(), dir + "/bias.csv", cal); }), HasSubstr("unit elbow_"));
 }
 
+// The shoulder's sensors held still read noise about their mean, which a
+// sphere fits as well as any turn; only the array shows that its sensors did
+// not read one field.
+TEST(IronCalibration, RefusesAStillUnitWhoseNoiseLooksLikeASphere) {
+  const Rig rig = load_rig(test::source_path("config/rigs/shoulder.yaml"));
+  const std::string dir = test::scratch_dir("iron_still_shoulder");
+  sim::simulate_to_directory(
+      rig,
+      sim::parse_scenario(load_yaml_text("seed: 1\nmotions: {shoulder: [{hold: {theta_deg: 30, duration_s: 1}}]}\n", "s"),
+                          "s", rig),
+      dir);
+  Calibration cal;
+  const std::string e = test::error_of([&] { fit_iron(rig, dir + "/bias.csv", cal); });
+  EXPECT_THAT(e, HasSubstr("bias.csv: unit shoulder_"));
+  EXPECT_THAT(e, HasSubstr("did not read one turning field"));
+}
+
 }  // namespace
 }  // namespace magdot::calibration
