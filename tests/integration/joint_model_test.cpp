@@ -352,7 +352,8 @@ TEST(JointModel, ABallJointsSkinTurnAndMountingComeOffItsAngles) {
   // Against its own model's bound (issue 15: within 1.15 ×), as
   // docs/accuracy.md runs the filters. The causal filter's θ and φ and the
   // smoother's φ are within it; the smoother's θ is not (1.29 × on this
-  // scenario, the fitted magnets' error), so it is printed, not asserted.
+  // scenario: the turns the iron fit leaves the sensors, docs/calibration.md),
+  // so it is printed, not asserted.
   test::CalibratedSession calibrated = s;
   calibrated.cal = cal;
   for (const std::string smooth : {"causal", "full"}) {
