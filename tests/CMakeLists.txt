@@ -51,6 +51,7 @@ magdot_test(tracking_test
   SOURCES tracking/paper_angles_test.cpp tracking/magnet_residual_test.cpp tracking/unit_residual_test.cpp
           tracking/joint_model_test.cpp tracking/crlb_test.cpp
           tracking/motion_filter_test.cpp tracking/constrained_residual_test.cpp tracking/magnet_calibration_test.cpp
+          tracking/sensor_turn_residual_test.cpp
           tracking/levenberg_marquardt_test.cpp
   LIBS magdot_tracking magdot_acquisition)
 magdot_test(accuracy_test SOURCES integration/accuracy_test.cpp

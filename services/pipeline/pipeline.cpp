@@ -10,6 +10,7 @@
 #include "pipeline/joint_refinement.h"
 #include "tracking/constrained_residual.h"
 #include "tracking/evaluation.h"
+#include "tracking/sensor_turn_residual.h"
 
 namespace magdot::pipeline {
 
@@ -405,6 +406,16 @@ void apply_magnets(const Joint& joint, const tracking::MagnetFit& fit, calibrati
     cal.units[id].magnet_position_mm = m.position_mm;
   }
 }
+// The sensors' turns the magnets' fit found, taken off each one's iron map.
+void apply_turns(const Joint& joint, const tracking::MagnetFit& fit, calibration::Calibration& cal) {
+  for (const auto& [id, turns] :
+       {std::pair{joint.proximal, &fit.proximal_turns}, std::pair{joint.distal, &fit.distal_turns}}) {
+    auto& soft = cal.units[id].soft_iron;
+    if (!soft) continue;
+    for (size_t s = 0; s < turns->size() && s < soft->size(); ++s)
+      (*soft)[s] = tracking::turned_back((*soft)[s], (*turns)[s]);
+  }
+}
 }  // namespace
 
 JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
@@ -438,8 +449,9 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
     p.track(recording, [](const Joint&, double, const tracking::JointEstimate&) {}, {});
     calibration::check_joint_frames(*j, pairs.size(), recording);
     out.magnets = tracking::fit_magnets(*rig.find_unit(j->proximal), *rig.find_unit(j->distal), pairs,
-                                        tracking::LocalizerOptions{}.field);
+                                        tracking::LocalizerOptions{}.field, true);
     apply_magnets(*j, *out.magnets, free);
+    apply_turns(*j, *out.magnets, free);
     free.check_against(rig);  // a fitted magnet far off the rig's is refused, naming the unit
   }
   Pipeline p(rig, &free, tracking::Method::kJoint, {});
@@ -501,6 +513,7 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
 void apply(const Joint& joint, const JointCalibration& jc, calibration::Calibration& cal) {
   cal.joint_models[joint.id] = jc.kinematics.model;
   if (const auto& m = jc.joint_magnets ? jc.joint_magnets : jc.magnets) apply_magnets(joint, *m, cal);
+  if (jc.magnets) apply_turns(joint, *jc.magnets, cal);
 }
 
 std::string format_counts(const PipelineCounts& c) {

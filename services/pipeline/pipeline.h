@@ -183,9 +183,10 @@ SkinFit fit_skin(const Rig& rig, const calibration::Calibration& cal, const std:
 
 // Joint calibration: tracks `joint` through [t0, t1] of a recording of its
 // free motion with the free per-frame solve (any model of the joint in
-// `cal` left out). With `magnets`, both units' magnets are fitted first to
-// the unflagged pairs (tracking/magnet_calibration.h) and the joint tracked
-// again with them. Its kinematics are fitted to the unflagged frames' poses
+// `cal` left out). With `magnets`, both units' magnets and their sensors'
+// turns are fitted first to the unflagged pairs
+// (tracking/magnet_calibration.h) and the joint tracked again with them (the
+// turns taken off the units' iron maps, where they have them). Its kinematics are fitted to the unflagged frames' poses
 // (calibration/joint_fit.h) and refined on their readings
 // (joint_refinement.h); a hinge's are then fitted with its magnets together
 // (the joint bundle, tracking/magnet_calibration.h). Throws Error naming the
@@ -198,7 +199,8 @@ struct JointCalibration {
 };
 JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, const std::string& recording,
                            const std::string& joint, double t0, double t1, bool magnets = false);
-// The calibration with a joint calibration's results in it.
+// The calibration with a joint calibration's results in it: the model, the
+// magnets kept and the sensors' turns on the iron maps.
 void apply(const Joint& joint, const JointCalibration& jc, calibration::Calibration& cal);
 
 }  // namespace magdot::pipeline

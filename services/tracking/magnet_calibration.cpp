@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "tracking/joint_bundle_residual.h"
 #include "tracking/magnet_bundle_residual.h"
+#include "tracking/sensor_turn_residual.h"
 
 namespace magdot::tracking {
 namespace {
@@ -60,13 +61,16 @@ double solve(ceres::Problem& problem) {
 
 }  // namespace
 
-MagnetFit fit_magnets(const Unit& u1, const Unit& u2, const std::vector<PairedFrame>& all, FieldModel field) {
+MagnetFit fit_magnets(const Unit& u1, const Unit& u2, const std::vector<PairedFrame>& all, FieldModel field,
+                      bool sensor_turns) {
   const std::vector<const PairedFrame*> frames = thinned(all);
   const bool octupole = field == FieldModel::kOctupole;
-  // Per frame: ω, t, g1, g2; then both magnets' moments and centres.
+  // Per frame: ω, t, g1, g2; then both magnets' moments and centres, and
+  // with `sensor_turns` each unit's sensors' turns.
   std::vector<std::array<double, 12>> x(frames.size());
   Eigen::Vector3d m1 = u1.magnet.moment(), m2 = u2.magnet.moment();
   Eigen::Vector3d c1 = u1.magnet.position_mm, c2 = u2.magnet.position_mm;
+  std::vector<double> w1(3 * u1.sensors_mm.size(), 0.0), w2(3 * u2.sensors_mm.size(), 0.0);
   ceres::Problem problem;
   long active = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
@@ -74,10 +78,20 @@ MagnetFit fit_magnets(const Unit& u1, const Unit& u2, const std::vector<PairedFr
     double* p = x[i].data();
     p[0] = p[1] = p[2] = 0.0;
     for (int k = 0; k < 3; ++k) p[3 + k] = f.start.t[k], p[6 + k] = f.g1[k], p[9 + k] = f.g2[k];
-    problem.AddResidualBlock(new MagnetBundleResidual(f.proximal, u2.magnet, octupole, true, f.start.R), nullptr, p,
-                             p + 3, p + 6, m2.data(), c2.data());
-    problem.AddResidualBlock(new MagnetBundleResidual(f.distal, u1.magnet, octupole, false, f.start.R), nullptr, p,
-                             p + 3, p + 9, m1.data(), c1.data());
+    for (const bool prox : {true, false}) {
+      const std::vector<WeightedReading>& readings = prox ? f.proximal : f.distal;
+      ceres::CostFunction* cost = new MagnetBundleResidual(readings, prox ? u2.magnet : u1.magnet, octupole, prox,
+                                                           f.start.R);
+      std::vector<double*> blocks = {p, p + 3, p + (prox ? 6 : 9), prox ? m2.data() : m1.data(),
+                                     prox ? c2.data() : c1.data()};
+      if (sensor_turns) {
+        const Unit& u = prox ? u1 : u2;
+        cost = new SensorTurnResidual(std::unique_ptr<ceres::CostFunction>(cost), readings, sensor_numbers(u, readings),
+                                      static_cast<int>(u.sensors_mm.size()));
+        blocks.push_back((prox ? w1 : w2).data());
+      }
+      problem.AddResidualBlock(cost, nullptr, blocks);
+    }
     active += active_axes(f.proximal) + active_axes(f.distal);
   }
   // Each magnet is held near the rig's by its tolerances: a hinge's motion
@@ -85,7 +99,13 @@ MagnetFit fit_magnets(const Unit& u1, const Unit& u2, const std::vector<PairedFr
   // size is seen only through the field's shape across the array.
   for (const auto& [u, m, c] : {std::tuple{&u1, &m1, &c1}, std::tuple{&u2, &m2, &c2}})
     add_magnet_prior(problem, u->magnet, *m, *c);
-  // The priors' twelve residuals balance the magnets' twelve parameters.
+  if (sensor_turns)
+    for (std::vector<double>* w : {&w1, &w2}) {
+      const int n = static_cast<int>(w->size());
+      const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(n, n) / deg2rad(kSensorTurnSigma_deg);
+      problem.AddResidualBlock(new ceres::NormalPrior(A, Eigen::VectorXd::Zero(n)), nullptr, w->data());
+    }
+  // The priors' residuals balance the parameters they hold.
   const double dof = static_cast<double>(active) - 12.0 * static_cast<double>(frames.size());
   MagnetFit out;
   out.frames = static_cast<long>(frames.size());
@@ -94,6 +114,9 @@ MagnetFit fit_magnets(const Unit& u1, const Unit& u2, const std::vector<PairedFr
   out.chi2_per_dof_fitted = dof > 0 ? 2.0 * cost / dof : 0.0;
   out.proximal = with_magnet(u1.magnet, m1, c1);
   out.distal = with_magnet(u2.magnet, m2, c2);
+  if (sensor_turns)
+    for (const auto& [w, turns] : {std::pair{&w1, &out.proximal_turns}, std::pair{&w2, &out.distal_turns}})
+      for (size_t s = 0; s < w->size(); s += 3) turns->emplace_back((*w)[s], (*w)[s + 1], (*w)[s + 2]);
   return out;
 }
 

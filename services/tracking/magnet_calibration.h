@@ -8,7 +8,10 @@
 // adjustment of every frame's pose and backgrounds with both magnets'
 // moment vectors and centres (each in its own unit's frame), held near the
 // rig's by their tolerances (kMagnet*Sigma*, common/rig.h), finds the most
-// probable ones.
+// probable ones. The same frames show each sensor's own turn on its board,
+// which the iron fit's sphere leaves (calibration/iron_calibration.h): a
+// partner's field of some hundreds of µT, turning with the joint, where the
+// iron recording has the Earth's 50 µT.
 #include <Eigen/Core>
 #include <optional>
 #include <utility>
@@ -36,14 +39,23 @@ struct MagnetFit {
   double chi2_per_dof_rig = 0.0;     // the frames' χ²/dof with the rig's magnets (their free solves)
   double chi2_per_dof_fitted = 0.0;  // and with the fitted ones
   long frames = 0;
+  // Each sensor's own turn (rad, by sensor number), where fitted: its
+  // reading b is the field turned by it (sensor_turn_residual.h).
+  std::vector<Eigen::Vector3d> proximal_turns, distal_turns;
 };
+
+// A sensor's turn on its unit's board (1σ, each axis), which the iron fit
+// leaves: a package soldered a fraction of a degree off.
+constexpr double kSensorTurnSigma_deg = 0.2;
 
 // Frames beyond this many are thinned evenly: the magnets are four vectors,
 // and a few hundred frames over the motion hold them many times over.
 constexpr size_t kMaxMagnetFrames = 300;
 
+// With `sensor_turns`, each sensor's own turn too, held near none by
+// kSensorTurnSigma_deg.
 MagnetFit fit_magnets(const Unit& proximal, const Unit& distal, const std::vector<PairedFrame>& frames,
-                      FieldModel field);
+                      FieldModel field, bool sensor_turns = false);
 
 // The joint bundle: both magnets and the joint's kinematics `k` together,
 // every frame's pose on the kinematics (its 1 or 3 rotations and the field,

@@ -350,10 +350,8 @@ TEST(JointModel, ABallJointsSkinTurnAndMountingComeOffItsAngles) {
     EXPECT_LT(rmse, 0.6 * bound) << angle;
   }
   // Against its own model's bound (issue 15: within 1.15 ×), as
-  // docs/accuracy.md runs the filters. The causal filter's θ and φ and the
-  // smoother's φ are within it; the smoother's θ is not (1.29 × on this
-  // scenario: the turns the iron fit leaves the sensors, docs/calibration.md),
-  // so it is printed, not asserted.
+  // docs/accuracy.md runs the filters; with the sensors' turns left on the
+  // readings the smoother's θ was 1.29 × (docs/calibration.md).
   test::CalibratedSession calibrated = s;
   calibrated.cal = cal;
   for (const std::string smooth : {"causal", "full"}) {
@@ -361,10 +359,8 @@ TEST(JointModel, ABallJointsSkinTurnAndMountingComeOffItsAngles) {
     const auto [theta, phi] = own_bound(s, smooth, f, "29");
     std::printf("%s: θ %.3f° (%.2f × its own bound %.3f°), φ %.3f° (%.2f × %.3f°)\n", smooth.c_str(), f.rmse,
                 f.rmse / theta, theta, f.rmse_phi, f.rmse_phi / phi, phi);
+    EXPECT_LT(f.rmse, 1.15 * theta) << smooth;
     EXPECT_LT(f.rmse_phi, 1.15 * phi) << smooth;
-    if (smooth == "causal") {
-      EXPECT_LT(f.rmse, 1.15 * theta);
-    }
   }
 }
 

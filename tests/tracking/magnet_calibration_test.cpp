@@ -137,6 +137,55 @@ TEST(MagnetCalibration, RecoversBothMagnetsFromAHingesMotion) {
   EXPECT_EQ(fit.frames, 200);
 }
 
+// The same motion read by sensors each turned on its board (0.2° each way,
+// the prior's σ): the free bundle with the sensors' turns finds the magnets
+// as without them and the turns against their unit's mean, where without
+// them the turns leave χ² high. A unit's mean turn is one of the unit
+// itself, which every frame's pose takes up: the prior holds it.
+TEST(MagnetCalibration, FindsTheSensorsTurnsWithTheMagnets) {
+  const Rig rig = load_rig(magdot::test::source_path("config/rigs/elbow.yaml"));
+  const Unit &u1 = rig.units[0], &u2 = rig.units[1];
+  HingeMotion h = hinge_motion(u1, u2);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> turn(0.0, deg2rad(kSensorTurnSigma_deg));
+  std::vector<Eigen::Vector3d> truth[2];
+  for (auto& t : truth)
+    for (size_t s = 0; s < u1.sensors_mm.size(); ++s) t.emplace_back(turn(rng), turn(rng), turn(rng));
+  for (PairedFrame& f : h.frames)
+    for (int side = 0; side < 2; ++side) {
+      std::vector<WeightedReading>& readings = side == 0 ? f.proximal : f.distal;
+      for (size_t s = 0; s < readings.size(); ++s) readings[s].b_uT = rot_vec(truth[side][s]) * readings[s].b_uT;
+    }
+  const MagnetFit without = fit_magnets(u1, u2, h.frames, FieldModel::kDipole);
+  const MagnetFit with = fit_magnets(u1, u2, h.frames, FieldModel::kDipole, true);
+  EXPECT_TRUE(without.proximal_turns.empty());
+  ASSERT_EQ(with.proximal_turns.size(), u1.sensors_mm.size());
+  ASSERT_EQ(with.distal_turns.size(), u2.sensors_mm.size());
+  // Each turn less its unit's mean: RMS of the fit's error and of the turns.
+  double off = 0.0, size = 0.0;
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<Eigen::Vector3d>& got = side == 0 ? with.proximal_turns : with.distal_turns;
+    const double n = static_cast<double>(got.size());
+    Eigen::Vector3d mean_got = Eigen::Vector3d::Zero(), mean_truth = Eigen::Vector3d::Zero();
+    for (size_t s = 0; s < got.size(); ++s) mean_got += got[s] / n, mean_truth += truth[side][s] / n;
+    for (size_t s = 0; s < got.size(); ++s) {
+      off += (got[s] - mean_got - truth[side][s] + mean_truth).squaredNorm();
+      size += (truth[side][s] - mean_truth).squaredNorm();
+    }
+  }
+  std::printf("sensors' turns %.3f° RMS about their units' mean, the fit's off them by %.3f°; chi2/dof %.3f "
+              "without them, %.3f with\n",
+              rad2deg(std::sqrt(size / 60.0)), rad2deg(std::sqrt(off / 60.0)), without.chi2_per_dof_fitted,
+              with.chi2_per_dof_fitted);
+  EXPECT_LT(std::sqrt(off / size), 0.7);
+  EXPECT_NEAR(with.chi2_per_dof_fitted, 1.0, 0.1);
+  EXPECT_GT(without.chi2_per_dof_fitted, with.chi2_per_dof_fitted + 0.2);
+  for (const auto& [got, truth_m] : {std::pair{with.proximal, h.m1}, std::pair{with.distal, h.m2}}) {
+    EXPECT_NEAR(got.moment_Am2 / truth_m.moment_Am2, 1.0, 0.015);
+    EXPECT_LT(angle_between_deg(got.moment_dir, truth_m.moment_dir), 0.3);
+  }
+}
+
 // A frame whose reading cannot be evaluated leaves both solves unusable:
 // they are refused, naming the option, not returned as if fitted.
 TEST(MagnetCalibration, AFitThatCannotBeEvaluatedIsRefused) {
