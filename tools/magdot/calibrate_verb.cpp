@@ -153,8 +153,9 @@ void add_calibrate_verb(CLI::App& app) {
   jc->add_option("--to", jo->to, "End of the motion in the recording (s; default its end)");
   jc->add_flag("--fit-magnets", jo->fit_magnets,
                "Also fit both units' magnets (moment, direction and centre, within their tolerances) to the "
-               "motion: first on its free poses, and a hinge's again together with its kinematics; for real "
-               "magnets, off the rig's (see docs/calibration.md)");
+               "motion: first on its free poses, with each sensor's turn on its board (taken off its iron map), "
+               "and a hinge's again together with its kinematics; for real magnets, off the rig's (see "
+               "docs/calibration.md)");
   jc->add_option("--out", jo->out, "Calibration file to write")->required();
   jc->callback([jo] {
     const Rig rig = load_rig(jo->rig);
