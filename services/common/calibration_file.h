@@ -28,8 +28,10 @@ struct UnitCalibration {
   double bias_temp_C = 0.0;
   // Iron: the ellipsoid of the readings of the unit turned about in a uniform
   // field. soft_iron maps it onto a sphere (determinant 1: the common scale
-  // is not observable); hard_iron_uT is its centre. Applied after bias
-  // removal as B = S (B − bias), or S (B − hard_iron) without a bias.
+  // is not observable), and `calibrate joint --fit-magnets` turns it back by
+  // its sensor's turn on the board (tracking/sensor_turn_residual.h);
+  // hard_iron_uT is its centre. Applied after bias removal as
+  // B = S (B − bias), or S (B − hard_iron) without a bias.
   std::optional<std::vector<Eigen::Matrix3d>> soft_iron;
   std::vector<Eigen::Vector3d> hard_iron_uT;
   double iron_fit_rms_pct = 0.0;  // radial residual of the fit, % of the radius

@@ -45,7 +45,8 @@ struct MagnetFit {
 };
 
 // A sensor's turn on its unit's board (1σ, each axis), which the iron fit
-// leaves: a package soldered a fraction of a degree off.
+// leaves: its axes a fraction of a degree off the board's (the simulator's
+// 0.3 % cross-axis error is a turn of 0.12° each way).
 constexpr double kSensorTurnSigma_deg = 0.2;
 
 // Frames beyond this many are thinned evenly: the magnets are four vectors,
