@@ -35,7 +35,8 @@ Eigen::Matrix<double, 9, 1> row(const Eigen::Vector3d& p) {
 // squares, the λ held to a mean of 1 weighted so too (the array's scale is its
 // average sensor's). The turn R is left: 300 s of the Earth's field fix it
 // to 0.1° or so a sensor, about as far as a sensor's own is off, and fitting
-// it anyway cost shoulder_random (seed 1, exact sensors) 0.16° in θ.
+// it anyway cost shoulder_random (seed 1, exact sensors) 0.16° in θ; the
+// joint calibration's magnets' fit finds it (tracking/sensor_turn_residual.h).
 // Returns each λ.
 constexpr int kMaxAlignIterations = 100;
 constexpr double kAlignTolerance = 1e-12;

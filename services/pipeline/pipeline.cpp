@@ -406,14 +406,13 @@ void apply_magnets(const Joint& joint, const tracking::MagnetFit& fit, calibrati
     cal.units[id].magnet_position_mm = m.position_mm;
   }
 }
-// The sensors' turns the magnets' fit found, taken off each one's iron map.
+// The sensors' turns the magnets' fit found, taken off each one's iron map
+// (fit_joint keeps turns only for units that have one).
 void apply_turns(const Joint& joint, const tracking::MagnetFit& fit, calibration::Calibration& cal) {
   for (const auto& [id, turns] :
        {std::pair{joint.proximal, &fit.proximal_turns}, std::pair{joint.distal, &fit.distal_turns}}) {
     auto& soft = cal.units[id].soft_iron;
-    if (!soft) continue;
-    for (size_t s = 0; s < turns->size() && s < soft->size(); ++s)
-      (*soft)[s] = tracking::turned_back((*soft)[s], (*turns)[s]);
+    for (size_t s = 0; s < turns->size(); ++s) soft.value()[s] = tracking::turned_back(soft.value()[s], (*turns)[s]);
   }
 }
 }  // namespace
@@ -451,6 +450,9 @@ JointCalibration fit_joint(const Rig& rig, const calibration::Calibration& cal, 
     out.magnets = tracking::fit_magnets(*rig.find_unit(j->proximal), *rig.find_unit(j->distal), pairs,
                                         tracking::LocalizerOptions{}.field, true);
     apply_magnets(*j, *out.magnets, free);
+    // A unit without an iron map has nothing to take its turns off.
+    if (!free.units[j->proximal].soft_iron) out.magnets->proximal_turns.clear();
+    if (!free.units[j->distal].soft_iron) out.magnets->distal_turns.clear();
     apply_turns(*j, *out.magnets, free);
     free.check_against(rig);  // a fitted magnet far off the rig's is refused, naming the unit
   }

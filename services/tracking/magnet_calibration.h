@@ -39,8 +39,8 @@ struct MagnetFit {
   double chi2_per_dof_rig = 0.0;     // the frames' χ²/dof with the rig's magnets (their free solves)
   double chi2_per_dof_fitted = 0.0;  // and with the fitted ones
   long frames = 0;
-  // Each sensor's own turn (rad, by sensor number), where fitted: its
-  // reading b is the field turned by it (sensor_turn_residual.h).
+  // Each sensor's own turn (rad, by sensor number), where fitted and kept:
+  // its reading b is the field turned by it (sensor_turn_residual.h).
   std::vector<Eigen::Vector3d> proximal_turns, distal_turns;
 };
 

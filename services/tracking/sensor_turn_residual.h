@@ -44,12 +44,14 @@ class SensorTurnResidual : public ceres::CostFunction {
   // numbers each of them among the unit's `count` sensors.
   SensorTurnResidual(std::unique_ptr<ceres::CostFunction> inner, const std::vector<WeightedReading>& readings,
                      std::vector<int> sensors, int count)
-      : inner_(std::move(inner)), readings_(readings), sensors_(std::move(sensors)) {
+      : inner_(std::move(inner)),
+        readings_(readings),
+        sensors_(std::move(sensors)),
+        turns_(static_cast<int>(inner_->parameter_block_sizes().size())),
+        count_(count) {
     set_num_residuals(inner_->num_residuals());
     *mutable_parameter_block_sizes() = inner_->parameter_block_sizes();
     mutable_parameter_block_sizes()->push_back(3 * count);
-    turns_ = static_cast<int>(parameter_block_sizes().size()) - 1;
-    count_ = count;
   }
 
   bool Evaluate(double const* const* x, double* residuals, double** jac) const override {
@@ -76,7 +78,8 @@ class SensorTurnResidual : public ceres::CostFunction {
   std::unique_ptr<ceres::CostFunction> inner_;
   const std::vector<WeightedReading>& readings_;
   std::vector<int> sensors_;
-  int turns_ = 0, count_ = 0;
+  const int turns_;  // the turns' block: after the inner function's
+  const int count_;
 };
 
 }  // namespace magdot::tracking

@@ -180,7 +180,12 @@ void add_calibrate_verb(CLI::App& app) {
                   jo->out.c_str(), fit.magnets->frames, fit.magnets->chi2_per_dof_rig, fit.magnets->chi2_per_dof_fitted);
       for (const auto& [id, turns] : {std::pair{joint.proximal, &fit.magnets->proximal_turns},
                                       std::pair{joint.distal, &fit.magnets->distal_turns}}) {
-        if (turns->empty()) continue;
+        if (turns->empty()) {
+          std::printf("%s: sensors of %s: their turns are not kept: the unit has no iron calibration (magdot "
+                      "calibrate iron)\n",
+                      jo->out.c_str(), id.c_str());
+          continue;
+        }
         double sum = 0.0, largest = 0.0;
         size_t at = 0;
         for (size_t k = 0; k < turns->size(); ++k) {
@@ -188,14 +193,9 @@ void add_calibrate_verb(CLI::App& app) {
           sum += a * a;
           if (a > largest) largest = a, at = k;
         }
-        if (c.units[id].soft_iron)
-          std::printf("%s: sensors of %s turned %.3f° RMS on the board (the most, sensor %zu, %.3f°): fitted with the "
-                      "magnets, taken off their iron maps\n",
-                      jo->out.c_str(), id.c_str(), std::sqrt(sum / static_cast<double>(turns->size())), at, largest);
-        else
-          std::printf("%s: sensors of %s: their turns are not kept: the unit has no iron calibration (magdot "
-                      "calibrate iron)\n",
-                      jo->out.c_str(), id.c_str());
+        std::printf("%s: sensors of %s turned %.3f° RMS on the board (the most, sensor %zu, %.3f°): fitted with the "
+                    "magnets, taken off their iron maps\n",
+                    jo->out.c_str(), id.c_str(), std::sqrt(sum / static_cast<double>(turns->size())), at, largest);
       }
       if (fit.joint_magnets)
         std::printf("%s: magnets and kinematics fitted together on the joint's model to %ld frames: chi2/dof %.3f "
